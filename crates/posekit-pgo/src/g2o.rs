@@ -797,29 +797,35 @@ struct Words<'a> {
 }
 
 impl<'a> Words<'a> {
-    fn is_space(c: char) -> bool {
-        matches!(c, ' ' | '\t' | '\r' | '\u{0b}' | '\u{0c}')
+    /// g2o's separators, all ASCII: a byte test never splits a UTF-8 sequence.
+    fn is_space(b: u8) -> bool {
+        matches!(b, b' ' | b'\t' | b'\r' | 0x0b | 0x0c)
     }
 
     /// The next word and its byte offset.
     fn next_word(&mut self) -> Option<(usize, &'a str)> {
-        let rest = &self.text[self.pos..];
-        let skip = rest.len() - rest.trim_start_matches(Self::is_space).len();
-        let start = self.pos + skip;
-        let rest = &self.text[start..];
-        if rest.is_empty() {
+        let bytes = self.text.as_bytes();
+        let mut start = self.pos;
+        while start < bytes.len() && Self::is_space(bytes[start]) {
+            start += 1;
+        }
+        if start == bytes.len() {
             self.pos = start;
             return None;
         }
-        let len = rest.find(Self::is_space).unwrap_or(rest.len());
-        self.pos = start + len;
-        Some((start, &rest[..len]))
+        let mut end = start + 1;
+        while end < bytes.len() && !Self::is_space(bytes[end]) {
+            end += 1;
+        }
+        self.pos = end;
+        // Both ends sit next to an ASCII separator or at the ends of the text.
+        self.text.get(start..end).map(|w| (start, w))
     }
 
     fn peek_is_word(&self) -> bool {
-        !self.text[self.pos..]
-            .trim_start_matches(Self::is_space)
-            .is_empty()
+        self.text.as_bytes()[self.pos..]
+            .iter()
+            .any(|&b| !Self::is_space(b))
     }
 
     /// The column just after the last word read.
@@ -837,11 +843,12 @@ impl<'a> Words<'a> {
     }
 
     fn number(&mut self, field: Field) -> Result<f64, ParseError> {
-        let end = self.end_column();
+        // The column of "end of line" errors is counted only when one is built.
+        let after_last_word = self.pos;
         match self.next_word() {
             None => Err(ParseError {
                 line: self.line,
-                column: end,
+                column: column_of(self.text, after_last_word),
                 kind: ParseErrorKind::ExpectedNumber {
                     field,
                     found: Found::EndOfLine,
@@ -887,11 +894,12 @@ impl<'a> Words<'a> {
     }
 
     fn id(&mut self, field: Field) -> Result<u64, ParseError> {
-        let end = self.end_column();
+        // The column of "end of line" errors is counted only when one is built.
+        let after_last_word = self.pos;
         match self.next_word() {
             None => Err(ParseError {
                 line: self.line,
-                column: end,
+                column: column_of(self.text, after_last_word),
                 kind: ParseErrorKind::ExpectedId {
                     field,
                     found: Found::EndOfLine,

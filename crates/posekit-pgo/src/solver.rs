@@ -114,6 +114,14 @@ pub struct Options {
     /// Gauss–Newton step, as GTSAM's default λ = 1e-5 on these information scales; the gain
     /// ratio raises it where the model is poor).
     pub initial_lambda: f64,
+    /// The initial λ of the stage that follows the continuation (default 1e-12). That stage
+    /// starts at the chordal minimiser, close to the final objective's, where undamped steps
+    /// are accepted and converge quadratically; starting at `initial_lambda` instead costs
+    /// iterations (one factorisation each) while Nielsen's update lowers λ by at most 3× per
+    /// step — on ill-conditioned graphs (parking-garage: information eigenvalues 1e-10
+    /// apart) λ = 1e-8 truncates the weak directions and doubles the iterations. The first
+    /// stage keeps `initial_lambda`: there the start can be far off.
+    pub refinement_lambda: f64,
     /// What to do with information matrices that are not positive definite (their
     /// diagonal blocks are): default the nearest positive definite matrix (the repair is
     /// reported in [`Solution::information`]); [`InformationRepair::Refuse`] refuses.
@@ -134,6 +142,7 @@ impl Default for Options {
             step_tolerance: 1e-12,
             absolute_tolerance: 0.0,
             initial_lambda: 1e-8,
+            refinement_lambda: 1e-12,
             information_repair: InformationRepair::nearest(),
         }
     }
@@ -162,6 +171,9 @@ impl Options {
         if !(self.initial_lambda > 0.0 && self.initial_lambda.is_finite()) {
             return bad("initial_lambda must be finite and > 0");
         }
+        if !(self.refinement_lambda > 0.0 && self.refinement_lambda.is_finite()) {
+            return bad("refinement_lambda must be finite and > 0");
+        }
         if let Some(k) = self.kernel {
             if !(k.k() > 0.0 && k.k().is_finite()) {
                 return bad("the kernel's k must be finite and > 0");
@@ -170,15 +182,23 @@ impl Options {
         Ok(())
     }
 
-    /// The stages: `[(objective, relative tolerance)]`.
-    fn stages(&self) -> Vec<(Objective, f64)> {
+    /// The stages: `[(objective, relative tolerance, initial λ)]`.
+    fn stages(&self) -> Vec<(Objective, f64, f64)> {
         if self.continuation && self.objective != Objective::Chordal {
             vec![
-                (Objective::Chordal, self.continuation_tolerance),
-                (self.objective, self.relative_tolerance),
+                (
+                    Objective::Chordal,
+                    self.continuation_tolerance,
+                    self.initial_lambda,
+                ),
+                (
+                    self.objective,
+                    self.relative_tolerance,
+                    self.refinement_lambda,
+                ),
             ]
         } else {
-            vec![(self.objective, self.relative_tolerance)]
+            vec![(self.objective, self.relative_tolerance, self.initial_lambda)]
         }
     }
 }
@@ -579,7 +599,7 @@ fn run<G: Group<N>, const N: usize>(
     }
     let mut stages = Vec::new();
     let mut lm = Lm::<G, N>::new(&problem, &structure);
-    for (k, (objective, tol)) in options.stages().into_iter().enumerate() {
+    for (k, (objective, tol, initial_lambda)) in options.stages().into_iter().enumerate() {
         let report = lm.minimize(
             &mut system,
             &mut poses,
@@ -587,6 +607,7 @@ fn run<G: Group<N>, const N: usize>(
                 index: k,
                 objective,
                 relative_tolerance: tol,
+                initial_lambda,
                 options,
                 start: t0,
             },
@@ -627,6 +648,7 @@ struct StageParams<'a> {
     index: usize,
     objective: Objective,
     relative_tolerance: f64,
+    initial_lambda: f64,
     options: &'a Options,
     start: Instant,
 }
@@ -751,7 +773,7 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
         let half = 0.5 / objective.scale();
         self.candidate.clone_from(poses);
         self.linearize(system, poses, objective, kernel);
-        let mut lambda = if gn { 0.0 } else { options.initial_lambda };
+        let mut lambda = if gn { 0.0 } else { stage.initial_lambda };
         let mut nu = 2.0;
         let mut termination = Termination::MaxIterations;
         let mut iteration = 0;

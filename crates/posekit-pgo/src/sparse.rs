@@ -191,6 +191,28 @@ fn factor_flops(g: &ordering::Graph, pos: &[usize]) -> Result<f64, SparseError> 
     Ok(col_counts.iter().map(|&c| (c as f64) * (c as f64)).sum())
 }
 
+/// A zeroed buffer with transparent huge pages requested (Linux): the factor's values are
+/// first touched by the first factorisation, and with 4 KiB pages that costs one page fault
+/// per 512 values — a third of the first factorisation on sphere2500 (19 MB of values).
+fn zeroed_with_huge_pages(len: usize) -> Vec<f64> {
+    let v = vec![0.0f64; len];
+    #[cfg(target_os = "linux")]
+    {
+        const HUGE: usize = 2 << 20;
+        let start = v.as_ptr() as usize;
+        let first = start.next_multiple_of(HUGE);
+        let end = (start + core::mem::size_of_val(v.as_slice())) / HUGE * HUGE;
+        if end > first {
+            // SAFETY: advice only, on whole pages inside `v`'s allocation; it changes no
+            // contents. A refusal (THP off) is harmless and ignored.
+            unsafe {
+                libc::madvise(first as *mut libc::c_void, end - first, libc::MADV_HUGEPAGE);
+            }
+        }
+    }
+    v
+}
+
 /// A symmetric positive definite system over a [`BlockPattern`] with `B × B` blocks: the
 /// lower triangle of `H` (values in place), a right-hand side, and the supernodal Cholesky
 /// factorisation of `H + D` for a diagonal damping `D`.
@@ -301,7 +323,7 @@ impl<const B: usize> BlockSystem<B> {
             symbolic.solve_in_place_scratch::<f64>(max_rhs.max(1), par),
         );
         let mem = MemBuffer::try_new(req).map_err(|_| SparseError::Resources)?;
-        let l = vec![0.0; symbolic.len_val()];
+        let l = zeroed_with_huge_pages(symbolic.len_val());
         Ok(Self {
             pattern,
             col_ptr,
