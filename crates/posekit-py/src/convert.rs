@@ -334,16 +334,60 @@ pub(crate) fn map_broadcast<F>(
 ) where
     F: Fn(&[f64], &[f64], &mut [f64]) + Sync + Send,
 {
+    let r = try_map_broadcast::<std::convert::Infallible, _>(
+        py,
+        (a, a_shape, aw),
+        (b, b_shape, bw),
+        out,
+        out_shape,
+        ow,
+        |x, y, o| {
+            f(x, y, o);
+            Ok(())
+        },
+    );
+    if let Err((_, never)) = r {
+        match never {}
+    }
+}
+
+/// [`map_broadcast`] for a function that can fail: each operand is `(items, batch shape,
+/// item width)`; returns the error of the first failing output item (flat index).
+pub(crate) fn try_map_broadcast<E, F>(
+    py: Python<'_>,
+    (a, a_shape, aw): (&[f64], &[usize], usize),
+    (b, b_shape, bw): (&[f64], &[usize], usize),
+    out: &mut [f64],
+    out_shape: &[usize],
+    ow: usize,
+    f: F,
+) -> Result<(), (usize, E)>
+where
+    E: Send,
+    F: Fn(&[f64], &[f64], &mut [f64]) -> Result<(), E> + Sync + Send,
+{
     let (ia, ib) = (
         Operand::new(a_shape, out_shape),
         Operand::new(b_shape, out_shape),
     );
-    let _ =
-        map_indexed::<std::convert::Infallible, _>(py, out.len() / ow.max(1), out, ow, |i, o| {
-            let (j, k) = (ia.at(i), ib.at(i));
-            f(&a[j * aw..(j + 1) * aw], &b[k * bw..(k + 1) * bw], o);
-            Ok(())
-        });
+    let n = out_shape.iter().product();
+    map_indexed::<E, _>(py, n, out, ow, |i, o| {
+        let (j, k) = (ia.at(i), ib.at(i));
+        f(&a[j * aw..(j + 1) * aw], &b[k * bw..(k + 1) * bw], o)
+    })
+}
+
+/// The `ValueError` for the first item (of width `w`) of `items` that holds a NaN or an
+/// infinity, naming `what` (and the flat index in a batch of more than one item).
+pub(crate) fn check_finite(items: &[f64], w: usize, what: &'static str) -> PyResult<()> {
+    let count = items.len().checked_div(w).unwrap_or(0);
+    match items
+        .chunks_exact(w.max(1))
+        .position(|x| !x.iter().all(|v| v.is_finite()))
+    {
+        Some(i) => Err(value_error(Error::NonFinite { what }, i, count)),
+        None => Ok(()),
+    }
 }
 
 // ---------------------------------------------------------------------------------------

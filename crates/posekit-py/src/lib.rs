@@ -8,11 +8,17 @@
 //! | `slerp.rs` | `posekit.Slerp` |
 //! | `spline.rs` | `posekit.RotationSpline` |
 //! | `rigid.rs` | `posekit.RigidTransform` |
+//! | `lie.rs` | `posekit.so3`, `posekit.se3`: Exp/Log, hat/vee, Jacobians, adjoint, ⊕/⊖ |
+//! | `camera.rs` | `posekit.camera`: `Intrinsics`, `BrownConrady`, `KannalaBrandt`, `Camera` |
+//! | `pgo.rs` | `posekit.pgo`: g2o pose graphs, `optimize`, `evaluate` |
 //! | `davenport.rs` | Davenport angles for `Rotation.from_davenport` / `as_davenport` |
 //! | `convert.rs` | arrays in and out, shapes, broadcasting, the batch loop, errors |
 
+mod camera;
 mod convert;
 mod davenport;
+mod lie;
+mod pgo;
 mod rigid;
 mod rotation;
 mod slerp;
@@ -27,6 +33,9 @@ fn _posekit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<slerp::Slerp>()?;
     m.add_class::<spline::RotationSpline>()?;
     m.add_class::<rigid::RigidTransform>()?;
+    lie::register(m)?;
+    camera::register(m)?;
+    pgo::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -23,28 +23,33 @@ pub struct RigidTransform {
     raw: Py<PyArrayDyn<f64>>,
 }
 
+/// The pose of a stored item `[qx, qy, qz, qw, tx, ty, tz]`.
 #[inline]
-fn pose(s: &[f64]) -> Pose3 {
+pub(crate) fn pose(s: &[f64]) -> Pose3 {
     Pose3::from_parts(quat(s), Vector3::new(s[4], s[5], s[6]))
 }
 
+/// Writes a pose as a stored item `[qx, qy, qz, qw, tx, ty, tz]`.
 #[inline]
-fn put_pose(p: Pose3, o: &mut [f64]) {
+pub(crate) fn put_pose(p: Pose3, o: &mut [f64]) {
     put_quat(p.rotation(), &mut o[..4]);
     let t = p.translation();
     o[4..].copy_from_slice(&[t.x, t.y, t.z]);
 }
 
 impl RigidTransform {
-    fn wrap(a: Bound<'_, PyArrayDyn<f64>>) -> Self {
+    /// Wraps a `(..., 7)` array that this crate owns.
+    pub(crate) fn wrap(a: Bound<'_, PyArrayDyn<f64>>) -> Self {
         Self { raw: a.unbind() }
     }
 
-    fn items<'a>(&'a self, py: Python<'a>) -> &'a [f64] {
+    /// The stored items, flat.
+    pub(crate) fn items<'a>(&'a self, py: Python<'a>) -> &'a [f64] {
         data(self.raw.bind(py))
     }
 
-    fn batch(&self, py: Python<'_>) -> Vec<usize> {
+    /// The batch shape (`[]` for a single transform).
+    pub(crate) fn batch(&self, py: Python<'_>) -> Vec<usize> {
         let s = self.raw.bind(py).shape();
         s[..s.len() - 1].to_vec()
     }
@@ -53,7 +58,15 @@ impl RigidTransform {
         self.raw.bind(py).ndim() == 1
     }
 
-    fn build<F>(py: Python<'_>, batch: &[usize], input: &[f64], iw: usize, f: F) -> PyResult<Self>
+    /// A transform of batch shape `batch` with every item computed by `f(input item,
+    /// output item)` from `input` (items of width `iw`).
+    pub(crate) fn build<F>(
+        py: Python<'_>,
+        batch: &[usize],
+        input: &[f64],
+        iw: usize,
+        f: F,
+    ) -> PyResult<Self>
     where
         F: Fn(&[f64], &mut [f64]) -> Result<(), Error> + Sync + Send,
     {

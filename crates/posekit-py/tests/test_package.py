@@ -18,15 +18,22 @@ def test_import_loads_neither_scipy_nor_groups():
     assert out.stdout.split() == ["False", "False"]
 
 
+STUBS = ["_posekit.pyi", "so3.pyi", "se3.pyi", "camera.pyi", "pgo.pyi"]
+
+
 def test_docstring_examples():
-    # the examples of the package docstring and of every docstring of the stubs run as
-    # written
-    stub = Path(posekit.__file__).with_name("_posekit.pyi").read_text()
-    docs = [posekit.__doc__] + [
-        ast.get_docstring(n) or ""
-        for n in ast.walk(ast.parse(stub))
-        if isinstance(n, (ast.ClassDef, ast.FunctionDef))
-    ]
+    # the examples of the package's and submodules' docstrings and of every docstring of
+    # the stubs run as written
+    here = Path(posekit.__file__).parent
+    docs = [posekit.__doc__, posekit.so3.__doc__, posekit.se3.__doc__, posekit.camera.__doc__]
+    for name in STUBS:
+        tree = ast.parse((here / name).read_text())
+        docs.append(ast.get_docstring(tree) or "")
+        docs += [
+            ast.get_docstring(n) or ""
+            for n in ast.walk(tree)
+            if isinstance(n, (ast.ClassDef, ast.FunctionDef))
+        ]
     tries = 0
     for i, text in enumerate(docs):
         test = doctest.DocTestParser().get_doctest(text, {"np": np, "R": posekit.Rotation}, f"doc{i}", None, 0)
@@ -34,7 +41,7 @@ def test_docstring_examples():
         runner.run(test)
         assert runner.failures == 0
         tries += runner.tries
-    assert tries >= 8
+    assert tries >= 60
 
 
 def test_stubs_cover_the_public_api():
@@ -63,3 +70,21 @@ def test_batches_release_the_gil():
         t.join()
     for x in results:
         assert np.array_equal(x, expected)
+
+
+def test_submodules_import_both_ways_and_stubs_cover_them():
+    import importlib
+
+    here = Path(posekit.__file__).parent
+    for name in ("so3", "se3", "camera", "pgo"):
+        mod = importlib.import_module(f"posekit.{name}")
+        assert getattr(posekit, name) is mod
+        stub = (here / f"{name}.pyi").read_text()
+        for attr in mod.__all__:
+            obj = getattr(mod, attr)
+            kind = "class" if isinstance(obj, type) else "def"
+            assert f"{kind} {attr}" in stub, f"posekit.{name}.{attr} missing from {name}.pyi"
+            if isinstance(obj, type):
+                for member in dir(obj):
+                    if not member.startswith("_"):
+                        assert f" {member}" in stub, f"{attr}.{member} missing from {name}.pyi"

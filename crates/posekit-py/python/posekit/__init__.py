@@ -9,6 +9,9 @@ items)::
     >>> r.apply([0.0, 1.0, 0.0]).round(12) + 0.0
     array([0., 0., 1.])
 
+Beyond SciPy: ``posekit.so3`` and ``posekit.se3`` (Lie-group functions),
+``posekit.camera`` (camera models) and ``posekit.pgo`` (pose-graph optimization).
+
 Importing posekit loads only numpy and the compiled extension.
 """
 
@@ -19,5 +22,9 @@ from posekit._posekit import (
     Slerp,
     __version__,
 )
+from posekit import camera, pgo, se3, so3
 
-__all__ = ["Rotation", "Slerp", "RotationSpline", "RigidTransform", "__version__"]
+__all__ = [
+    "Rotation", "Slerp", "RotationSpline", "RigidTransform", "so3", "se3", "camera", "pgo",
+    "__version__",
+]
