@@ -686,7 +686,7 @@ fn run<P: Row>(
                     continuation = true, robust = None, max_iterations = 100,
                     relative_tolerance = 1e-8, continuation_tolerance = 1e-3,
                     step_tolerance = 1e-12, absolute_tolerance = 0.0, initial_lambda = 1e-8,
-                    information_repair = "nearest", callback = None))]
+                    refinement_lambda = 1e-12, information_repair = "nearest", callback = None))]
 #[allow(clippy::too_many_arguments)]
 fn optimize(
     py: Python<'_>,
@@ -702,6 +702,7 @@ fn optimize(
     step_tolerance: f64,
     absolute_tolerance: f64,
     initial_lambda: f64,
+    refinement_lambda: f64,
     information_repair: &str,
     callback: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<OptimizeResult> {
@@ -723,6 +724,7 @@ fn optimize(
         step_tolerance,
         absolute_tolerance,
         initial_lambda,
+        refinement_lambda,
         information_repair: parse_repair(information_repair)?,
     };
     options.validate().map_err(solve_error)?;

@@ -148,12 +148,15 @@ def optimize(
     step_tolerance: float = 1e-12,
     absolute_tolerance: float = 0.0,
     initial_lambda: float = 1e-8,
+    refinement_lambda: float = 1e-12,
     information_repair: Literal["nearest", "block_diagonal", "refuse"] = "nearest",
     callback: Callable[[dict[str, Any]], object] | None = None,
 ) -> OptimizeResult:
     """Optimises the graph. ``init="graph"`` starts from the file's poses;
     ``max_iterations`` and the tolerances apply to each stage; ``robust`` weighs every edge
-    by Huber's or Cauchy's kernel (k in standard deviations, as GTSAM and Ceres).
+    by Huber's or Cauchy's kernel (k in standard deviations, as GTSAM and Ceres);
+    ``initial_lambda`` is LM's first λ (relative to H's diagonal), ``refinement_lambda`` that
+    of the stage after the continuation, which starts near the optimum.
     ``callback(report)`` gets a dict per iteration: ``stage``, ``objective``, ``iteration``,
     ``cost``, ``candidate_cost``, ``step_norm``, ``lambda``, ``accepted``, ``elapsed`` (s);
     it cannot stop the solver, and the first exception it raises is raised when the solver
