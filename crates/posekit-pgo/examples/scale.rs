@@ -13,6 +13,9 @@
 //!   --loop-closure-probability P    each candidate loop closure is kept with probability P
 //!                                   (default: 1 for sphere and torus, 0.5 for grid — about
 //!                                   one loop closure per pose in 3D, as sphere2500 and torus3D)
+//!   --solver auto|direct|iterative  the linear solver (default auto: direct when the factor
+//!                                   fits the budget)
+//!   --budget-mib M                  Options::factor_memory_budget in MiB (default 3072)
 //!   --verbose                       one line per iteration (with the elapsed time)
 //! ```
 //!
@@ -30,8 +33,8 @@
 
 use posekit_pgo::synthetic::{generate_2d, generate_3d, SyntheticConfig, Trajectory};
 use posekit_pgo::{
-    evaluate, optimize_with_callback, IterationReport, Objective, Optimizable, Options, PoseGraph,
-    Solution,
+    evaluate, optimize_with_callback, IterationReport, LinearSolver, Objective, Optimizable,
+    Options, PoseGraph, Solution,
 };
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -44,6 +47,8 @@ struct Args {
     rotation_sigma: f64,
     translation_sigma: f64,
     loop_closure_probability: Option<f64>,
+    solver: LinearSolver,
+    budget_mib: Option<usize>,
     verbose: bool,
 }
 
@@ -56,6 +61,8 @@ fn parse() -> Result<Args, String> {
         rotation_sigma: 0.02,
         translation_sigma: 0.05,
         loop_closure_probability: None,
+        solver: LinearSolver::Auto,
+        budget_mib: None,
         verbose: false,
     };
     let mut it = std::env::args().skip(1);
@@ -98,12 +105,26 @@ fn parse() -> Result<Args, String> {
             "--loop-closure-probability" => {
                 a.loop_closure_probability = Some(value(it.next(), "--loop-closure-probability")?);
             }
+            "--solver" => {
+                a.solver = match it.next().as_deref() {
+                    Some("auto") => LinearSolver::Auto,
+                    Some("direct") => LinearSolver::Direct,
+                    Some("iterative") => LinearSolver::Iterative,
+                    other => {
+                        return Err(format!(
+                            "unknown --solver {other:?} (auto|direct|iterative)"
+                        ))
+                    }
+                }
+            }
+            "--budget-mib" => a.budget_mib = Some(value(it.next(), "--budget-mib")?),
             "--verbose" => a.verbose = true,
             "-h" | "--help" => {
                 return Err(
                     "usage: scale [--poses N] [--kind sphere|grid|torus] [--seed S] \
                             [--dim 3|2] [--rotation-sigma X] [--translation-sigma X] \
-                            [--loop-closure-probability P] [--verbose]"
+                            [--loop-closure-probability P] [--solver auto|direct|iterative] \
+                            [--budget-mib M] [--verbose]"
                         .into(),
                 )
             }
@@ -180,12 +201,19 @@ fn run<P: Optimizable>(
         mib(hwm_gen)
     );
 
-    let options = Options::default();
+    let defaults = Options::default();
+    let options = Options {
+        linear_solver: args.solver,
+        factor_memory_budget: args
+            .budget_mib
+            .map_or(defaults.factor_memory_budget, |m| m << 20),
+        ..defaults
+    };
     let verbose = args.verbose;
     let mut callback = |r: &IterationReport| {
         if verbose {
             println!(
-                "  stage {} {:>8} it {:>3}  cost {:.10e}  step {:.3e}  λ {:.2e}  {}  t = {:.2} s",
+                "  stage {} {:>8} it {:>3}  cost {:.10e}  step {:.3e}  λ {:.2e}  {}  CG {:>4}  t = {:.2} s",
                 r.stage,
                 r.objective.name(),
                 r.iteration,
@@ -193,6 +221,7 @@ fn run<P: Optimizable>(
                 r.step_norm,
                 r.lambda,
                 if r.accepted { "accepted" } else { "rejected" },
+                r.linear_iterations,
                 r.elapsed.as_secs_f64()
             );
         }
@@ -233,6 +262,16 @@ fn run<P: Optimizable>(
             .join("+"),
         s.termination
     );
+    println!(
+        "linear solver: {:?} (budget {} MiB), CG iterations {}",
+        s.linear_solver,
+        options.factor_memory_budget >> 20,
+        s.stages
+            .iter()
+            .map(|st| st.linear_iterations.to_string())
+            .collect::<Vec<_>>()
+            .join("+")
+    );
     println!("final ½χ² {:.10e}", s.final_cost.value);
     println!(
         "at ground truth: ½χ² {:.10e}, chordal f {:.10e} ({:.3} s to evaluate)",
@@ -259,11 +298,12 @@ fn run<P: Optimizable>(
         .iter()
         .map(|st| {
             format!(
-                "{{\"objective\":\"{}\",\"time_s\":{},\"iterations\":{},\"accepted\":{},\"initial_cost\":{:e},\"final_cost\":{:e},\"termination\":\"{:?}\"}}",
+                "{{\"objective\":\"{}\",\"time_s\":{},\"iterations\":{},\"accepted\":{},\"cg_iterations\":{},\"initial_cost\":{:e},\"final_cost\":{:e},\"termination\":\"{:?}\"}}",
                 st.objective.name(),
                 secs(st.time),
                 st.iterations,
                 st.accepted,
+                st.linear_iterations,
                 st.initial_cost,
                 st.final_cost,
                 st.termination

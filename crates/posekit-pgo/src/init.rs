@@ -27,9 +27,10 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::group::Group;
+use crate::linear::{LinearConfig, LinearSystem};
+use crate::pcg::PcgTolerance;
 use crate::problem::{Problem, Structure, NONE};
 use crate::solver::SolveError;
-use crate::sparse::BlockSystem;
 use posekit::Rot3;
 use std::collections::VecDeque;
 
@@ -58,6 +59,7 @@ pub(crate) fn initialize<G: Group<N>, const N: usize>(
     ids: &[u64],
     given: &[Option<G>],
     method: Initialization,
+    linear: LinearConfig,
 ) -> Result<Vec<G>, SolveError> {
     let n = problem.n;
     // The gauge's poses.
@@ -78,7 +80,7 @@ pub(crate) fn initialize<G: Group<N>, const N: usize>(
             spanning_tree(problem, ids, &mut poses, &mut known);
         }
         Initialization::SpanningTree => spanning_tree(problem, ids, &mut poses, &mut known),
-        Initialization::Chordal => chordal(problem, structure, &mut poses)?,
+        Initialization::Chordal => chordal(problem, structure, &mut poses, linear)?,
     }
     if poses.iter().any(|p| !p.is_finite()) {
         return Err(SolveError::NonFinite {
@@ -144,22 +146,23 @@ fn chordal<G: Group<N>, const N: usize>(
     problem: &Problem<G, N>,
     structure: &Structure,
     poses: &mut [G],
+    linear: LinearConfig,
 ) -> Result<(), SolveError> {
     let nf = structure.free.len();
     if nf == 0 {
         return Ok(());
     }
     let rotations: Vec<[[f64; 3]; 3]> = if G::ROT_DOF == 3 {
-        relax_rotations_3d(problem, structure, poses)?
+        relax_rotations_3d(problem, structure, poses, linear)?
     } else {
-        relax_rotations_2d(problem, structure, poses)?
+        relax_rotations_2d(problem, structure, poses, linear)?
     };
     // Translations with the rotations fixed.
     let mut r_all: Vec<[[f64; 3]; 3]> = poses.iter().map(|p| p.rotation_matrix()).collect();
     for (k, &v) in structure.free.iter().enumerate() {
         r_all[v] = rotations[k];
     }
-    let mut sys = BlockSystem::<1>::new(structure.pattern.clone(), 3)?;
+    let mut sys = LinearSystem::<1>::new(&structure.pattern, 3, linear, PcgTolerance::EXACT)?;
     sys.clear();
     for (k, e) in problem.edges.iter().enumerate() {
         let (a, b) = (structure.var_of[e.i], structure.var_of[e.j]);
@@ -191,10 +194,10 @@ fn chordal<G: Group<N>, const N: usize>(
             }
         }
         if a != NONE {
-            sys.add_diagonal(a, &[[tau]]);
+            sys.add_edge_diagonal(a, structure.slots[k], &[[tau]]);
         }
         if b != NONE {
-            sys.add_diagonal(b, &[[tau]]);
+            sys.add_edge_diagonal(b, structure.slots[k], &[[tau]]);
         }
         if a != NONE && b != NONE {
             sys.add_off_diagonal(structure.slots[k], a, b, &[[-tau]]);
@@ -208,7 +211,10 @@ fn chordal<G: Group<N>, const N: usize>(
         let [c0, c1, c2] = &mut cols[..] else {
             unreachable!()
         };
-        sys.solve(G::DIM, &mut [&mut c0[..], &mut c1[..], &mut c2[..]]);
+        sys.solve(G::DIM, &mut [&mut c0[..], &mut c1[..], &mut c2[..]])
+            .map_err(|_| SolveError::Singular {
+                stage: "chordal initialization (translations)",
+            })?;
     }
     for (k, &v) in structure.free.iter().enumerate() {
         let t = [
@@ -226,9 +232,10 @@ fn relax_rotations_3d<G: Group<N>, const N: usize>(
     problem: &Problem<G, N>,
     structure: &Structure,
     poses: &[G],
+    linear: LinearConfig,
 ) -> Result<Vec<[[f64; 3]; 3]>, SolveError> {
     let nf = structure.free.len();
-    let mut sys = BlockSystem::<3>::new(structure.pattern.clone(), 3)?;
+    let mut sys = LinearSystem::<3>::new(&structure.pattern, 3, linear, PcgTolerance::EXACT)?;
     sys.clear();
     let id = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     for (k, e) in problem.edges.iter().enumerate() {
@@ -238,10 +245,10 @@ fn relax_rotations_3d<G: Group<N>, const N: usize>(
                                         // residual (per row index `row`): x_j − R̃ᵀ x_i, x = that row of R, as a column
         let scaled = |m: &[[f64; 3]; 3], s: f64| m.map(|r| r.map(|v| v * s));
         if a != NONE {
-            sys.add_diagonal(a, &scaled(&id, kappa));
+            sys.add_edge_diagonal(a, structure.slots[k], &scaled(&id, kappa));
         }
         if b != NONE {
-            sys.add_diagonal(b, &scaled(&id, kappa));
+            sys.add_edge_diagonal(b, structure.slots[k], &scaled(&id, kappa));
         }
         if a != NONE && b != NONE {
             // H[i, j] = (−R̃ᵀ)ᵀ κ = −κ R̃
@@ -278,7 +285,10 @@ fn relax_rotations_3d<G: Group<N>, const N: usize>(
         let [r0, r1, r2] = &mut rows[..] else {
             unreachable!()
         };
-        sys.solve(3, &mut [&mut r0[..], &mut r1[..], &mut r2[..]]);
+        sys.solve(3, &mut [&mut r0[..], &mut r1[..], &mut r2[..]])
+            .map_err(|_| SolveError::Singular {
+                stage: "chordal initialization (rotations)",
+            })?;
     }
     let mut out = Vec::with_capacity(nf);
     for k in 0..nf {
@@ -296,9 +306,10 @@ fn relax_rotations_2d<G: Group<N>, const N: usize>(
     problem: &Problem<G, N>,
     structure: &Structure,
     poses: &[G],
+    linear: LinearConfig,
 ) -> Result<Vec<[[f64; 3]; 3]>, SolveError> {
     let nf = structure.free.len();
-    let mut sys = BlockSystem::<2>::new(structure.pattern.clone(), 1)?;
+    let mut sys = LinearSystem::<2>::new(&structure.pattern, 1, linear, PcgTolerance::EXACT)?;
     sys.clear();
     let z_of = |r: &[[f64; 3]; 3]| [r[0][0], r[1][0]];
     for (k, e) in problem.edges.iter().enumerate() {
@@ -308,10 +319,10 @@ fn relax_rotations_2d<G: Group<N>, const N: usize>(
         // residual z_j − M z_i, M = [[c, −s], [s, c]] (the complex product z̃ z_i)
         let m = [[c, -s], [s, c]];
         if a != NONE {
-            sys.add_diagonal(a, &[[kappa, 0.0], [0.0, kappa]]);
+            sys.add_edge_diagonal(a, structure.slots[k], &[[kappa, 0.0], [0.0, kappa]]);
         }
         if b != NONE {
-            sys.add_diagonal(b, &[[kappa, 0.0], [0.0, kappa]]);
+            sys.add_edge_diagonal(b, structure.slots[k], &[[kappa, 0.0], [0.0, kappa]]);
         }
         if a != NONE && b != NONE {
             // H[i, j] = −κ Mᵀ
@@ -344,7 +355,10 @@ fn relax_rotations_2d<G: Group<N>, const N: usize>(
         stage: "chordal initialization (rotations)",
     })?;
     let mut z = vec![[0.0f64; 2]; nf];
-    sys.solve(1, &mut [&mut z[..]]);
+    sys.solve(1, &mut [&mut z[..]])
+        .map_err(|_| SolveError::Singular {
+            stage: "chordal initialization (rotations)",
+        })?;
     Ok(z.iter()
         .map(|&[c, s]| {
             let n = c.hypot(s);

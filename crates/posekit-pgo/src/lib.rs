@@ -55,7 +55,7 @@
 //! | [`synthetic`] | [`synthetic::generate_3d`], [`synthetic::generate_2d`] |
 //! | [`objective`] | [`Objective`] (GTSAM's ½χ², g2o's χ², SE-Sync's chordal f, geodesic), [`Cost`], [`RobustKernel`], [`evaluate`] |
 //! | [`init`] | [`Initialization`]: chordal relaxation (Carlone et al. 2015), spanning tree / odometry, the graph's values; [`initial_poses`] |
-//! | [`solver`] | [`optimize`], [`optimize_with_callback`], [`Options`], [`Method`], [`Solution`], [`IterationReport`], [`StageReport`], [`Termination`], [`Timings`], [`SolveError`] |
+//! | [`solver`] | [`optimize`], [`optimize_with_callback`], [`Options`], [`Method`], [`LinearSolver`], [`Solution`], [`IterationReport`], [`StageReport`], [`Termination`], [`Timings`], [`SolveError`] |
 //! | [`pose2`] | [`Pose2`], a stand-in for the core's SE(2) type |
 //!
 //! ## g2o's, GTSAM's and SE-Sync's costs on the same file
@@ -82,8 +82,10 @@ mod group;
 pub mod information;
 pub mod init;
 pub mod kappa_tau;
+mod linear;
 pub mod objective;
 mod ordering;
+mod pcg;
 pub mod pose2;
 mod problem;
 mod rng;
@@ -104,6 +106,6 @@ pub use kappa_tau::{kappa_tau_se2, kappa_tau_se3, KappaTau};
 pub use objective::{Cost, Objective, RobustKernel};
 pub use pose2::Pose2;
 pub use solver::{
-    evaluate, initial_poses, optimize, optimize_with_callback, IterationReport, Method,
-    Optimizable, Options, Solution, SolveError, StageReport, Termination, Timings,
+    evaluate, initial_poses, optimize, optimize_with_callback, IterationReport, LinearSolver,
+    Method, Optimizable, Options, Solution, SolveError, StageReport, Termination, Timings,
 };

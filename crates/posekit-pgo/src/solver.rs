@@ -40,6 +40,21 @@
 //! (λ ← λ·max(⅓, 1 − (2ρ − 1)³) on success, λ ← λν, ν ← 2ν on failure). Robust kernels
 //! weigh each edge by ρ'(s) (IRLS).
 //!
+//! ## Large graphs: the iterative linear solver
+//!
+//! On mesh-like graphs the Cholesky factor grows faster than the graph (Ω(n log n) entries:
+//! 11 GiB at 10⁶ poses of the scale benchmark). With [`LinearSolver::Auto`] (the default),
+//! a system whose factor would exceed [`Options::factor_memory_budget`] (estimated from the
+//! block column counts of the fill-reducing ordering, before any scalar structure exists) is
+//! solved by preconditioned conjugate gradients instead, the chordal initialisation's
+//! systems too. The preconditioner is the exact factor of a *subgraph* (Dellaert et al.,
+//! IROS 2010): a spanning tree plus as many evenly spread loop closures as fit the budget
+//! (block Jacobi if not even the tree does). CG from 0 keeps the model decrease that the
+//! gain ratio uses exact for every iterate, so an inexact step is a valid LM step; CG stops
+//! when the quadratic model stalls (1e-6 relative), and LM's own tests decide convergence,
+//! so the iterative path lands at the direct path's optimum. The CG iterations are reported
+//! in [`IterationReport::linear_iterations`].
+//!
 //! A stage stops when an accepted step decreases the cost by less than
 //! [`Options::relative_tolerance`] relatively, when the step's norm falls below
 //! [`Options::step_tolerance`], when the cost is below [`Options::absolute_tolerance`], at
@@ -51,10 +66,12 @@
 use crate::graph::{GraphError, GraphPose, InformationReport, PoseGraph};
 use crate::group::{mat_nn, mat_tn, mat_tv, Group, Mat, Se2, Se3};
 use crate::init::{initialize, Initialization};
+pub use crate::linear::LinearSolver;
+use crate::linear::{LinearConfig, LinearSystem};
 use crate::objective::{Cost, Objective, RobustKernel};
+use crate::pcg::PcgTolerance;
 use crate::pose2::Pose2;
 use crate::problem::{Problem, Structure, NONE};
-use crate::sparse::BlockSystem;
 use crate::InformationRepair;
 use core::fmt;
 use posekit::Pose3;
@@ -118,6 +135,13 @@ pub struct Options {
     /// diagonal blocks are): default the nearest positive definite matrix (the repair is
     /// reported in [`Solution::information`]); [`InformationRepair::Refuse`] refuses.
     pub information_repair: InformationRepair,
+    /// Direct or iterative linear solves (default [`LinearSolver::Auto`]: direct when the
+    /// factor fits [`Options::factor_memory_budget`]).
+    pub linear_solver: LinearSolver,
+    /// The most bytes of Cholesky factor values a linear system may take (default 3 GiB):
+    /// [`LinearSolver::Auto`] solves iteratively above it, and the iterative solver's
+    /// preconditioner is chosen to fit it.
+    pub factor_memory_budget: usize,
 }
 
 impl Default for Options {
@@ -135,6 +159,8 @@ impl Default for Options {
             absolute_tolerance: 0.0,
             initial_lambda: 1e-8,
             information_repair: InformationRepair::nearest(),
+            linear_solver: LinearSolver::Auto,
+            factor_memory_budget: 3 << 30,
         }
     }
 }
@@ -233,6 +259,8 @@ pub struct IterationReport {
     pub lambda: f64,
     /// Whether the step was accepted.
     pub accepted: bool,
+    /// Conjugate-gradient iterations of the step's solve (0 with the direct solver).
+    pub linear_iterations: usize,
     /// Time since [`optimize`] started.
     pub elapsed: Duration,
 }
@@ -250,6 +278,8 @@ pub struct StageReport {
     pub iterations: usize,
     /// Accepted steps.
     pub accepted: usize,
+    /// Conjugate-gradient iterations over the stage (0 with the direct solver).
+    pub linear_iterations: usize,
     /// Why it stopped.
     pub termination: Termination,
     /// Wall time.
@@ -290,6 +320,9 @@ pub struct Solution<P> {
     pub information: InformationReport,
     /// The fixed vertices (indices): the gauge.
     pub gauge: Vec<usize>,
+    /// The linear solver of the stages ([`LinearSolver::Direct`] or
+    /// [`LinearSolver::Iterative`]; [`LinearSolver::Auto`] is resolved).
+    pub linear_solver: LinearSolver,
 }
 
 impl<P> Solution<P> {
@@ -303,12 +336,17 @@ impl<P> Solution<P> {
         for (k, st) in self.stages.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "stage {k} ({}): {:.10e} → {:.10e} in {} iterations ({} accepted), {:?}, {:.1} ms",
+                "stage {k} ({}): {:.10e} → {:.10e} in {} iterations ({} accepted{}), {:?}, {:.1} ms",
                 st.objective,
                 st.initial_cost,
                 st.final_cost,
                 st.iterations,
                 st.accepted,
+                if st.linear_iterations > 0 {
+                    format!(", {} CG iterations", st.linear_iterations)
+                } else {
+                    String::new()
+                },
                 st.termination,
                 ms(st.time)
             );
@@ -534,7 +572,12 @@ fn initial_poses_impl<G: Group<N>, const N: usize>(
         .iter()
         .map(|v| v.initial.as_ref().map(G::from_pose))
         .collect();
-    let poses = initialize(&problem, &structure, &ids, &given, method)?;
+    let o = Options::default();
+    let linear = LinearConfig {
+        solver: o.linear_solver,
+        budget: o.factor_memory_budget,
+    };
+    let poses = initialize(&problem, &structure, &ids, &given, method, linear)?;
     Ok(poses.iter().map(G::to_pose).collect())
 }
 
@@ -559,7 +602,10 @@ fn run<G: Group<N>, const N: usize>(
     };
     let problem = Problem::<G, N>::new(graph)?;
     let structure = Structure::new(graph)?;
-    let mut system = BlockSystem::<N>::new(structure.pattern.clone(), 1)?;
+    let linear = LinearConfig {
+        solver: options.linear_solver,
+        budget: options.factor_memory_budget,
+    };
     let t_setup = t0.elapsed();
 
     let ids: Vec<u64> = graph.vertices().iter().map(|v| v.id).collect();
@@ -568,7 +614,17 @@ fn run<G: Group<N>, const N: usize>(
         .iter()
         .map(|v| v.initial.as_ref().map(G::from_pose))
         .collect();
-    let mut poses = initialize(&problem, &structure, &ids, &given, options.initialization)?;
+    let mut poses = initialize(
+        &problem,
+        &structure,
+        &ids,
+        &given,
+        options.initialization,
+        linear,
+    )?;
+    let t_init_end = t0.elapsed();
+    // The stages' system after the initialisation's: their memory is never held at once.
+    let mut system = LinearSystem::<N>::new(&structure.pattern, 1, linear, PcgTolerance::STEP)?;
     let t_init = t0.elapsed();
 
     let initial_cost = problem.evaluate(&poses, options.objective);
@@ -613,13 +669,14 @@ fn run<G: Group<N>, const N: usize>(
             .map_or(Termination::Trivial, |s| s.termination),
         stages,
         timings: Timings {
-            setup: t_setup,
-            initialization: t_init - t_setup,
+            setup: t_setup + (t_init - t_init_end),
+            initialization: t_init_end - t_setup,
             optimization: t_opt - t_init,
             total,
         },
         information,
         gauge: structure.anchors.clone(),
+        linear_solver: system.kind(),
     })
 }
 
@@ -655,7 +712,7 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
     /// Assembles `H` and `−g` at `poses` into `system` (and keeps `−g` in `self.rhs`).
     fn linearize(
         &mut self,
-        system: &mut BlockSystem<N>,
+        system: &mut LinearSystem<N>,
         poses: &[G],
         objective: Objective,
         kernel: Option<RobustKernel>,
@@ -686,7 +743,7 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                 }
             }
             if b != NONE {
-                system.add_diagonal(b, &m);
+                system.add_edge_diagonal(b, self.structure.slots[k], &m);
                 for (r, gv) in self.rhs[b].iter_mut().zip(&g) {
                     *r -= gv;
                 }
@@ -696,7 +753,7 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                 let adj: Mat<N> = x.inverse().adjoint();
                 let atm = mat_tn(&adj, &m);
                 let atma = mat_nn(&atm, &adj);
-                system.add_diagonal(a, &atma);
+                system.add_edge_diagonal(a, self.structure.slots[k], &atma);
                 let atg = mat_tv(&adj, &g);
                 for (r, gv) in self.rhs[a].iter_mut().zip(&atg) {
                     *r += gv;
@@ -715,7 +772,7 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
     #[allow(clippy::too_many_lines)]
     fn minimize(
         &mut self,
-        system: &mut BlockSystem<N>,
+        system: &mut LinearSystem<N>,
         poses: &mut Vec<G>,
         stage: &StageParams<'_>,
         callback: &mut dyn FnMut(&IterationReport),
@@ -739,6 +796,7 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
             final_cost: f0,
             iterations: 0,
             accepted: 0,
+            linear_iterations: 0,
             termination: Termination::Trivial,
             time: Duration::ZERO,
         };
@@ -763,8 +821,11 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                 break;
             }
             let lam = lambda;
-            let factored = system.factor(|d| lam * d.clamp(1e-6, 1e32));
-            if factored.is_err() {
+            // A failed factorisation, or PCG without positive curvature: more damping.
+            let solved = system
+                .factor(|d| lam * d.clamp(1e-6, 1e32))
+                .and_then(|()| system.solve(1, &mut [&mut self.step[..]]));
+            let Ok(linear_iterations) = solved else {
                 if gn {
                     return Err(SolveError::Singular {
                         stage: "Gauss–Newton system",
@@ -781,6 +842,7 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                     step_norm: f64::NAN,
                     lambda: lam,
                     accepted: false,
+                    linear_iterations: 0,
                     elapsed: stage.start.elapsed(),
                 });
                 if lambda > 1e20 {
@@ -788,8 +850,8 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                     break;
                 }
                 continue;
-            }
-            system.solve(1, &mut [&mut self.step[..]]);
+            };
+            report.linear_iterations += linear_iterations;
             let mut step_norm2 = 0.0;
             let mut bd = 0.0; // bᵀδ (b = −g)
             let mut dd = 0.0; // δᵀ D δ
@@ -819,6 +881,7 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                 step_norm,
                 lambda: lam,
                 accepted: accept,
+                linear_iterations,
                 elapsed: stage.start.elapsed(),
             });
             if accept {

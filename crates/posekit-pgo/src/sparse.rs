@@ -51,6 +51,9 @@ pub(crate) struct BlockPattern {
     /// rows `brow[bptr[q]..bptr[q + 1]]`, sorted, all `> q`.
     bptr: Vec<usize>,
     brow: Vec<usize>,
+    /// Σ over the block columns of the factor of their block counts (diagonal included), for
+    /// the chosen order: the factor's size before any scalar structure exists.
+    factor_blocks: f64,
 }
 
 impl BlockPattern {
@@ -61,7 +64,7 @@ impl BlockPattern {
         nb: usize,
         pairs: &[(usize, usize)],
     ) -> Result<(Self, Vec<usize>), SparseError> {
-        let pos = fill_reducing_order(nb, pairs)?;
+        let (pos, factor_blocks) = fill_reducing_order(nb, pairs)?;
         // Lower block pattern in elimination order.
         let mut count = vec![0usize; nb + 1];
         for &(a, b) in pairs {
@@ -105,13 +108,37 @@ impl BlockPattern {
             pos,
             bptr: out_ptr,
             brow,
+            factor_blocks,
         };
         let slots = pairs.iter().map(|&(a, b)| pattern.slot(a, b)).collect();
         Ok((pattern, slots))
     }
 
+    /// The number of block variables.
+    pub(crate) fn nb(&self) -> usize {
+        self.nb
+    }
+
+    /// `pos[v]`: the elimination position of variable `v`.
+    pub(crate) fn positions(&self) -> &[usize] {
+        &self.pos
+    }
+
+    /// The lower block structure in elimination order: column `q`'s slots are
+    /// `bptr[q]..bptr[q + 1]`, slot `k`'s block row is `brow[k]`.
+    pub(crate) fn columns(&self) -> (&[usize], &[usize]) {
+        (&self.bptr, &self.brow)
+    }
+
+    /// The bytes of the values of the Cholesky factor with `B × B` blocks, estimated from the
+    /// block column counts (faer's supernodes store the full diagonal block and may merge
+    /// columns, so its `len_val` is this or somewhat more).
+    pub(crate) fn estimated_factor_bytes(&self, b: usize) -> f64 {
+        8.0 * (b * b) as f64 * self.factor_blocks
+    }
+
     /// The slot of the off-diagonal block of variables `a ≠ b` (which must be in the pattern).
-    fn slot(&self, a: usize, b: usize) -> usize {
+    pub(crate) fn slot(&self, a: usize, b: usize) -> usize {
         let (pa, pb) = (self.pos[a], self.pos[b]);
         let (p, q) = (pa.max(pb), pa.min(pb));
         let col = &self.brow[self.bptr[q]..self.bptr[q + 1]];
@@ -120,10 +147,14 @@ impl BlockPattern {
 }
 
 /// The elimination position of every block variable: AMD or nested dissection on the block
-/// graph, whichever needs fewer flops (estimated from the column counts of the factor).
-fn fill_reducing_order(nb: usize, pairs: &[(usize, usize)]) -> Result<Vec<usize>, SparseError> {
+/// graph, whichever needs fewer flops (estimated from the column counts of the factor); with
+/// the factor's Σ block column counts for that order.
+fn fill_reducing_order(
+    nb: usize,
+    pairs: &[(usize, usize)],
+) -> Result<(Vec<usize>, f64), SparseError> {
     if nb == 0 {
-        return Ok(Vec::new());
+        return Ok((Vec::new(), 0.0));
     }
     let g = ordering::Graph::new(nb, pairs);
     let amd = ordering::amd(&g).ok_or(SparseError::Resources)?;
@@ -131,22 +162,22 @@ fn fill_reducing_order(nb: usize, pairs: &[(usize, usize)]) -> Result<Vec<usize>
     if nb > 400 {
         candidates.push(ordering::nested_dissection(&g).ok_or(SparseError::Resources)?);
     }
-    let mut best: Option<(f64, Vec<usize>)> = None;
+    let mut best: Option<(f64, f64, Vec<usize>)> = None;
     for order in candidates {
         let mut pos = vec![0usize; nb];
         for (k, &v) in order.iter().enumerate() {
             pos[v] = k;
         }
-        let flops = factor_flops(&g, &pos)?;
-        if best.as_ref().is_none_or(|(f, _)| flops < *f) {
-            best = Some((flops, pos));
+        let (flops, blocks) = factor_flops(&g, &pos)?;
+        if best.as_ref().is_none_or(|(f, _, _)| flops < *f) {
+            best = Some((flops, blocks, pos));
         }
     }
-    Ok(best.map(|(_, p)| p).unwrap_or_default())
+    Ok(best.map(|(_, b, p)| (p, b)).unwrap_or_default())
 }
 
-/// Σ c_j² over the columns of the block factor for the elimination positions `pos`.
-fn factor_flops(g: &ordering::Graph, pos: &[usize]) -> Result<f64, SparseError> {
+/// (Σ c_j², Σ c_j) over the columns of the block factor for the elimination positions `pos`.
+fn factor_flops(g: &ordering::Graph, pos: &[usize]) -> Result<(f64, f64), SparseError> {
     let n = g.len();
     // Upper triangle of the permuted block pattern, with the diagonal.
     let mut count = vec![0usize; n + 1];
@@ -188,7 +219,10 @@ fn factor_flops(g: &ordering::Graph, pos: &[usize]) -> Result<f64, SparseError> 
         upper,
         MemStack::new(&mut mem),
     );
-    Ok(col_counts.iter().map(|&c| (c as f64) * (c as f64)).sum())
+    Ok((
+        col_counts.iter().map(|&c| (c as f64) * (c as f64)).sum(),
+        col_counts.iter().map(|&c| c as f64).sum(),
+    ))
 }
 
 /// A symmetric positive definite system over a [`BlockPattern`] with `B × B` blocks: the
@@ -199,10 +233,13 @@ pub(crate) struct BlockSystem<const B: usize> {
     /// Scalar lower CSC of `H` in elimination order.
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
-    /// The values of `H` (assembled).
+    /// The values of `H` (assembled); once factorised, `H + D` (damped in place: one copy of
+    /// `H` instead of two, which is 0.7 GB at 10⁶ poses).
     h: Vec<f64>,
-    /// The values handed to the factorisation (`H` plus damping).
-    a: Vec<f64>,
+    /// The undamped diagonal of `H` while `h` holds `H + D` (in elimination order).
+    hdiag: Vec<f64>,
+    /// Whether `h`'s diagonal is damped (the undamped one is in `hdiag`).
+    damped: bool,
     /// The index in `h` of each diagonal entry, in elimination order.
     diag: Vec<usize>,
     symbolic: supernodal::SymbolicSupernodalCholesky<usize>,
@@ -307,7 +344,8 @@ impl<const B: usize> BlockSystem<B> {
             col_ptr,
             row_idx,
             h: vec![0.0; nnz],
-            a: vec![0.0; nnz],
+            hdiag: vec![0.0; n],
+            damped: false,
             diag,
             symbolic,
             l,
@@ -327,11 +365,18 @@ impl<const B: usize> BlockSystem<B> {
     pub(crate) fn clear(&mut self) {
         self.h.fill(0.0);
         self.rhs.fill(0.0);
+        self.damped = false;
+    }
+
+    /// The bytes of the factor's values.
+    pub(crate) fn factor_bytes(&self) -> usize {
+        8 * self.l.len()
     }
 
     /// `H[v, v] += m` (only the lower triangle of `m` is read).
     #[inline]
     pub(crate) fn add_diagonal(&mut self, v: usize, m: &[[f64; B]; B]) {
+        debug_assert!(!self.damped, "assembly after a factorisation needs clear()");
         let q = self.pattern.pos[v];
         for c in 0..B {
             let base = self.col_ptr[q * B + c] - c;
@@ -380,14 +425,35 @@ impl<const B: usize> BlockSystem<B> {
     /// The diagonal entry `H[vB + r, vB + r]`.
     pub(crate) fn diagonal_entry(&self, v: usize, r: usize) -> f64 {
         let q = self.pattern.pos[v];
-        self.h[self.diag[q * B + r]]
+        if self.damped {
+            self.hdiag[q * B + r]
+        } else {
+            self.h[self.diag[q * B + r]]
+        }
     }
 
     /// Factorises `H + diag(d)` where `d_k = damping(H_kk)`.
     pub(crate) fn factor(&mut self, damping: impl Fn(f64) -> f64) -> Result<(), SparseError> {
-        self.a.copy_from_slice(&self.h);
-        for &k in &self.diag {
-            self.a[k] += damping(self.h[k]);
+        self.factor_shifted(|_, _, d| damping(d))
+    }
+
+    /// Factorises `H + diag(d)` where `d` of variable v's row r is `shift(v, r, H_kk)`.
+    pub(crate) fn factor_shifted(
+        &mut self,
+        shift: impl Fn(usize, usize, f64) -> f64,
+    ) -> Result<(), SparseError> {
+        if !self.damped {
+            for (d, &k) in self.hdiag.iter_mut().zip(&self.diag) {
+                *d = self.h[k];
+            }
+            self.damped = true;
+        }
+        for v in 0..self.pattern.nb {
+            let q = self.pattern.pos[v];
+            for r in 0..B {
+                let i = q * B + r;
+                self.h[self.diag[i]] = self.hdiag[i] + shift(v, r, self.hdiag[i]);
+            }
         }
         let n = self.dim();
         if n == 0 {
@@ -395,7 +461,7 @@ impl<const B: usize> BlockSystem<B> {
         }
         // SAFETY of the view: the pattern was built sorted, in bounds, without duplicates.
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
-        let a = SparseColMatRef::new(sym, &self.a);
+        let a = SparseColMatRef::new(sym, &self.h);
         supernodal::factorize_supernodal_numeric_llt(
             &mut self.l,
             a,
@@ -432,6 +498,39 @@ impl<const B: usize> BlockSystem<B> {
             for (v, block) in o.iter_mut().enumerate().take(self.pattern.nb) {
                 let base = col * n + self.pattern.pos[v] * B;
                 block.copy_from_slice(&self.x[base..base + B]);
+            }
+        }
+    }
+
+    /// Solves `(H + D) x = rhs` with the last factorisation for the `ncols` right-hand sides
+    /// `rhs` (column `c` is `rhs[c·nb..(c + 1)·nb]`, blocks in variable order) into `out`
+    /// (same layout); the assembled right-hand side is not used.
+    pub(crate) fn solve_blocks(&mut self, ncols: usize, rhs: &[[f64; B]], out: &mut [[f64; B]]) {
+        let n = self.dim();
+        let nb = self.pattern.nb;
+        assert!(ncols <= self.max_rhs && rhs.len() >= ncols * nb && out.len() >= ncols * nb);
+        if n == 0 {
+            return;
+        }
+        for col in 0..ncols {
+            for v in 0..nb {
+                let base = col * n + self.pattern.pos[v] * B;
+                self.x[base..base + B].copy_from_slice(&rhs[col * nb + v]);
+            }
+        }
+        {
+            let x = MatMut::from_column_major_slice_mut(&mut self.x[..n * ncols], n, ncols);
+            supernodal::SupernodalLltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
+                Conj::No,
+                x,
+                Par::Seq,
+                MemStack::new(&mut self.mem),
+            );
+        }
+        for col in 0..ncols {
+            for v in 0..nb {
+                let base = col * n + self.pattern.pos[v] * B;
+                out[col * nb + v].copy_from_slice(&self.x[base..base + B]);
             }
         }
     }
