@@ -161,6 +161,42 @@ where
     })
 }
 
+/// As [`map_items`], for a batch kernel that converts whole runs of items:
+/// `f(input items, output items, index of the first)` is called on contiguous chunks (one
+/// per rayon task above [`PARALLEL_MIN`]) and returns the error of its first failing item.
+pub(crate) fn map_chunks<E, F>(
+    py: Python<'_>,
+    input: &[f64],
+    iw: usize,
+    out: &mut [f64],
+    ow: usize,
+    f: F,
+) -> Result<(), (usize, E)>
+where
+    E: Send,
+    F: Fn(&[f64], &mut [f64], usize) -> Result<(), (usize, E)> + Sync + Send,
+{
+    let n = input.len().checked_div(iw).unwrap_or(0);
+    if n < DETACH_MIN {
+        return f(input, out, 0);
+    }
+    py.detach(|| {
+        if n < PARALLEL_MIN || ow == 0 {
+            return f(input, out, 0);
+        }
+        let errors: Vec<(usize, E)> = input
+            .par_chunks(iw * CHUNK)
+            .zip(out.par_chunks_mut(ow * CHUNK))
+            .enumerate()
+            .filter_map(|(c, (x, o))| f(x, o, c * CHUNK).err())
+            .collect();
+        errors
+            .into_iter()
+            .min_by_key(|(i, _)| *i)
+            .map_or(Ok(()), Err)
+    })
+}
+
 /// [`map_items`] for a function that cannot fail.
 pub(crate) fn map_infallible<F>(
     py: Python<'_>,

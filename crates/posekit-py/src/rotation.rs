@@ -2,11 +2,12 @@
 
 use crate::convert::{
     broadcast_items, broadcast_shapes, data, data_mut, f64_array, f64_scalar, fmt_shape, gather,
-    map_broadcast, map_infallible, map_items, new_array, num_or_shape, plain_error, scatter,
-    select, shape_of, type_error, value_error, with_tail, Groups,
+    map_broadcast, map_chunks, map_infallible, map_items, new_array, num_or_shape, plain_error,
+    scatter, select, shape_of, type_error, value_error, with_tail, Groups,
 };
 use crate::davenport;
 use numpy::{PyArray1, PyArrayDyn, PyUntypedArrayMethods};
+use posekit::batch::{self, Kernel};
 use posekit::{align, stats, Error, EulerSeq, Quat, Rot3, Vector3};
 use pyo3::exceptions::{PyNotImplementedError, PyTypeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
@@ -191,6 +192,30 @@ impl Rotation {
         out
     }
 
+    /// As [`Rotation::map_out`], with a batch kernel `f(quaternions, output items)` run on
+    /// contiguous chunks.
+    fn map_out_chunks<'py, F>(
+        &self,
+        py: Python<'py>,
+        tail: &[usize],
+        f: F,
+    ) -> Bound<'py, PyArrayDyn<f64>>
+    where
+        F: Fn(&[f64], &mut [f64]) + Sync + Send,
+    {
+        let mut out = new_array(py, &with_tail(&self.batch(py), tail));
+        let w = tail.iter().product();
+        let r: Result<(), (usize, std::convert::Infallible)> =
+            map_chunks(py, self.quats(py), 4, data_mut(&mut out), w, |x, o, _| {
+                f(x, o);
+                Ok(())
+            });
+        if let Err((_, never)) = r {
+            match never {}
+        }
+        out
+    }
+
     /// Reads a `(..., w)` input: the array, its batch shape, and whether it was one item.
     fn input<'py>(
         obj: &Bound<'py, PyAny>,
@@ -316,16 +341,16 @@ impl Rotation {
                 fmt_shape(&shape)
             )));
         }
-        let rows = |x: &[f64]| [[x[0], x[1], x[2]], [x[3], x[4], x[5]], [x[6], x[7], x[8]]];
-        Self::build(py, &shape[..n - 2], data(&a), 9, move |x, o| {
-            let q = if assume_valid {
-                Rot3::from_rows_unchecked(rows(x)).to_quat()
-            } else {
-                Quat::from_matrix_with_tolerance(rows(x), f64::INFINITY)?
-            };
-            put_quat(q, o);
-            Ok(())
+        let batch = &shape[..n - 2];
+        let mut out = new_array(py, &with_tail(batch, &[4]));
+        let count = batch.iter().product();
+        let kernel = Kernel::detect();
+        map_chunks(py, data(&a), 9, data_mut(&mut out), 4, |x, o, base| {
+            batch::matrix_to_quat(kernel, !assume_valid, f64::INFINITY, x, o)
+                .map_err(|(i, e)| (base + i, e))
         })
+        .map_err(|(i, e)| value_error(e, i, count))?;
+        Ok(Self::wrap(out))
     }
 
     /// Initialize from rotation vectors `(..., 3)` (radians, or degrees if `degrees`).
@@ -470,7 +495,8 @@ impl Rotation {
     #[pyo3(signature = (degrees = false))]
     fn as_rotvec<'py>(&self, py: Python<'py>, degrees: bool) -> Bound<'py, PyArrayDyn<f64>> {
         let unit = if degrees { 1.0 / DEG } else { 1.0 };
-        self.map_out(py, &[3], move |q, o| put_vec3(q.to_rotvec() * unit, o))
+        let kernel = Kernel::detect();
+        self.map_out_chunks(py, &[3], |x, o| batch::quat_to_rotvec(kernel, unit, x, o))
     }
 
     /// The modified Rodrigues parameters `(..., 3)`, of norm ≤ 1.
@@ -492,13 +518,10 @@ impl Rotation {
         let (s, _) = parse_seq(seq, false)?;
         let unit = if degrees { 1.0 / DEG } else { 1.0 };
         let locked = AtomicBool::new(false);
-        let out = self.map_out(py, &[3], |q, o| {
-            let e = q.to_euler(s);
-            if e.gimbal_lock {
+        let kernel = Kernel::detect();
+        let out = self.map_out_chunks(py, &[3], |x, o| {
+            if batch::quat_to_euler(kernel, s, unit, x, o) {
                 locked.store(true, Ordering::Relaxed);
-            }
-            for (o, a) in o.iter_mut().zip(e.angles) {
-                *o = a * unit;
             }
         });
         if locked.load(Ordering::Relaxed) && !suppress_warnings {
@@ -735,7 +758,10 @@ impl Rotation {
         if self.is_single(py) {
             return f64_scalar(py, quat(self.quats(py)).angle());
         }
-        Ok(self.map_out(py, &[], |q, o| o[0] = q.angle()).into_any())
+        let kernel = Kernel::detect();
+        Ok(self
+            .map_out_chunks(py, &[], |x, o| batch::quat_angle(kernel, x, o))
+            .into_any())
     }
 
     /// True where `other` is within `atol` (radians, degrees if `degrees`; 1e-8 rad by

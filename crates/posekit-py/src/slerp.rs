@@ -1,10 +1,11 @@
 //! `posekit.Slerp`: SciPy 1.17's `Slerp` on `posekit::interp::Slerp`.
 
 use crate::convert::{
-    data, data_mut, f64_array, map_items, new_array, plain_error, shape_of, with_tail,
+    data, data_mut, f64_array, map_chunks, new_array, plain_error, shape_of, with_tail,
 };
-use crate::rotation::{put_quat, Rotation};
+use crate::rotation::Rotation;
 use numpy::{PyArrayDyn, PyArrayMethods};
+use posekit::batch::{self, Kernel};
 use posekit::{interp, Error, Quat};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -102,9 +103,9 @@ impl Slerp {
         let batch = if scalar { vec![] } else { vec![t.len()] };
         let mut out = new_array(py, &with_tail(&batch, &[4]));
         let inner = &self.inner;
-        map_items(py, &t, 1, data_mut(&mut out), 4, |x, o| {
-            put_quat(inner.eval(x[0])?, o);
-            Ok(())
+        let kernel = Kernel::detect();
+        map_chunks(py, &t, 1, data_mut(&mut out), 4, |x, o, base| {
+            batch::slerp_eval(kernel, inner, x, o).map_err(|(i, e)| (base + i, e))
         })
         .map_err(|(_, e)| match e {
             Error::OutOfRange { min, max, .. } => PyValueError::new_err(format!(

@@ -87,14 +87,51 @@ pub fn slerp<T: Real>(q0: Quat<T>, q1: Quat<T>, t: T) -> Quat<T> {
     if t == T::ZERO {
         return q0;
     }
-    let (rel, flipped) = relative_rotation(q0, q1);
-    if t == T::ONE {
-        return if flipped { -q1 } else { q1 };
+    slerp_on(q0, q1, &Segment::new(q0, q1), t, slerp_tail)
+}
+
+/// The logarithm of an interval's relative rotation `q0⁻¹ ⊗ q1` (shortest arc), which
+/// slerp scales by t: computed once per interval by [`Slerp`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Segment<T> {
+    /// The unit axis and the half angle φ ∈ [0, π/2], or `None` for q1 = ±q0.
+    log: Option<([Pair<T>; 3], Pair<T>)>,
+    /// Whether the shorter arc ends at −q1.
+    flipped: bool,
+}
+
+impl<T: Real> Segment<T> {
+    fn new(q0: Quat<T>, q1: Quat<T>) -> Self {
+        let (rel, flipped) = relative_rotation(q0, q1);
+        Self {
+            log: rel.axis_half_angle(),
+            flipped,
+        }
     }
-    let Some((u, half_angle)) = rel.axis_half_angle() else {
+}
+
+/// slerp from `q0` to `q1` at `t ≠ 0`, the relative rotation's logarithm given, with
+/// `tail(q0, u, φ, t)` for the rest (`q0 ⊗ exp(t·log)`, rounded once).
+#[inline(always)]
+fn slerp_on<T: Real>(
+    q0: Quat<T>,
+    q1: Quat<T>,
+    seg: &Segment<T>,
+    t: T,
+    tail: impl FnOnce(Quat<T>, [Pair<T>; 3], Pair<T>, T) -> Quat<T>,
+) -> Quat<T> {
+    if t == T::ONE {
+        return if seg.flipped { -q1 } else { q1 };
+    }
+    let Some((u, half_angle)) = seg.log else {
         // q1 = ±q0: the relative rotation is the identity.
         return q0;
     };
+    tail(q0, u, half_angle, t)
+}
+
+/// `q0 ⊗ exp(t·(φ, u))`: the second half of [`slerp`].
+fn slerp_tail<T: Real>(q0: Quat<T>, u: [Pair<T>; 3], half_angle: Pair<T>, t: T) -> Quat<T> {
     // The angle tφ as a pair, and sin/cos of it corrected to first order for the low part.
     let a = half_angle.scale(t);
     let (s, c) = a.hi.sin_cos();
@@ -283,6 +320,11 @@ fn validate_keys<T: Real>(times: &[T], rotations: &[Quat<T>]) -> Result<(), Erro
 pub struct Slerp<T = f64> {
     times: Vec<T>,
     rotations: Vec<Quat<T>>,
+    /// The logarithm of each interval, computed once.
+    segments: Vec<Segment<T>>,
+    /// Interval lookup: `times[0]`, buckets per unit time, and for each of the equal
+    /// buckets spanning the keys the first interval that can contain a time in it.
+    buckets: (T, T, Vec<usize>),
 }
 
 #[cfg(feature = "std")]
@@ -320,9 +362,15 @@ impl<T: Real> Slerp<T> {
     /// ```
     pub fn new(times: &[T], rotations: &[Quat<T>]) -> Result<Self, Error> {
         validate_keys(times, rotations)?;
+        let segments = rotations
+            .windows(2)
+            .map(|w| Segment::new(w[0], w[1]))
+            .collect();
         Ok(Self {
             times: times.to_vec(),
             rotations: rotations.to_vec(),
+            segments,
+            buckets: buckets(times),
         })
     }
 
@@ -358,10 +406,58 @@ impl<T: Real> Slerp<T> {
                 max: self.times[n].to_f64(),
             });
         }
-        // SciPy: searchsorted(times, t, side="left") − 1, with t = times[0] in interval 0.
-        let i = self.times.partition_point(|&x| x < t).max(1) - 1;
+        let (i, alpha) = self.locate_checked(t);
+        Ok(self.eval_at(i, alpha, slerp_tail))
+    }
+
+    /// The interval of `t` (finite, in range) and the fraction α of it, as SciPy:
+    /// `searchsorted(times, t, side="left") − 1`, with `t = times[0]` in interval 0.
+    #[inline]
+    fn locate_checked(&self, t: T) -> (usize, T) {
+        let i = self.interval(t);
         let alpha = (t - self.times[i]) / (self.times[i + 1] - self.times[i]);
-        Ok(slerp(self.rotations[i], self.rotations[i + 1], alpha))
+        (i, alpha)
+    }
+
+    /// `partition_point(|x| x < t).max(1) − 1`, searching only the keys of `t`'s bucket
+    /// (and its neighbours) when that range provably brackets it.
+    #[inline]
+    fn interval(&self, t: T) -> usize {
+        let times = &self.times;
+        let (t0, per, starts) = &self.buckets;
+        let nb = starts.len();
+        let b = ((t - *t0) * *per).to_f64();
+        // In range by the caller's check; the cast saturates (NaN → 0).
+        let b = (b as usize).min(nb - 1);
+        let lo = starts[b.saturating_sub(1)];
+        let hi = if b + 2 < nb {
+            starts[b + 2]
+        } else {
+            times.len() - 1
+        };
+        // times[lo − 1] < t ≤ times[hi]: the answer is in lo..=hi.
+        let found = if (lo == 0 || times[lo - 1] < t) && times[hi] >= t {
+            lo + times[lo..hi].partition_point(|&x| x < t)
+        } else {
+            times.partition_point(|&x| x < t)
+        };
+        found.max(1) - 1
+    }
+
+    /// slerp on interval `i` at fraction `alpha`, with `tail` after the logarithm (inlined
+    /// always, so that a batch kernel's `tail` gets the kernel's target features).
+    #[inline(always)]
+    fn eval_at(
+        &self,
+        i: usize,
+        alpha: T,
+        tail: impl FnOnce(Quat<T>, [Pair<T>; 3], Pair<T>, T) -> Quat<T>,
+    ) -> Quat<T> {
+        let q0 = self.rotations[i];
+        if alpha == T::ZERO {
+            return q0;
+        }
+        slerp_on(q0, self.rotations[i + 1], &self.segments[i], alpha, tail)
     }
 
     /// The key times.
@@ -388,6 +484,73 @@ impl<T: Real> Slerp<T> {
     #[must_use]
     pub fn rotations(&self) -> &[Quat<T>] {
         &self.rotations
+    }
+}
+
+/// The bucket table of [`Slerp::interval`]: twice as many equal buckets as intervals
+/// between the first and last key, each with the first key at or after the bucket's start
+/// (up to rounding, which the lookup's bracket check absorbs).
+#[cfg(feature = "std")]
+fn buckets<T: Real>(times: &[T]) -> (T, T, Vec<usize>) {
+    let n = times.len() - 1;
+    let (t0, span) = (times[0], times[n] - times[0]);
+    let nb = 2 * n + 1;
+    let per = T::from_f64(nb as f64) / span;
+    // A span that overflows (or keys so dense that per does): one bucket, a full search.
+    if !(per.is_finite() && span.is_finite()) || per == T::ZERO {
+        return (t0, T::ZERO, vec![0]);
+    }
+    let mut starts = Vec::with_capacity(nb);
+    let mut i = 0;
+    for b in 0..nb {
+        let start = t0 + T::from_f64(b as f64) / per;
+        while i < n && times[i] < start {
+            i += 1;
+        }
+        starts.push(i);
+    }
+    (t0, per, starts)
+}
+
+#[cfg(feature = "std")]
+impl Slerp<f64> {
+    /// The interval of `t` and the fraction of it, with [`Slerp::eval`]'s checks.
+    #[inline]
+    pub(crate) fn locate(&self, t: f64) -> Result<(usize, f64), Error> {
+        if !t.is_finite() {
+            return Err(Error::NonFinite {
+                what: "interpolation time",
+            });
+        }
+        let n = self.times.len() - 1;
+        if t < self.times[0] || t > self.times[n] {
+            return Err(Error::OutOfRange {
+                value: t,
+                min: self.times[0],
+                max: self.times[n],
+            });
+        }
+        Ok(self.locate_checked(t))
+    }
+
+    /// [`Slerp::eval`] on interval `i` at `alpha`, with `tail(q0, u, φ, α)` (pairs as
+    /// `(hi, lo)`) computing `q0 ⊗ exp(α·(φ, u))`.
+    #[inline(always)]
+    pub(crate) fn eval_segment_with(
+        &self,
+        i: usize,
+        alpha: f64,
+        tail: impl FnOnce(Quat<f64>, [(f64, f64); 3], (f64, f64), f64) -> Quat<f64>,
+    ) -> Quat<f64> {
+        self.eval_at(
+            i,
+            alpha,
+            #[inline(always)]
+            |q0, u, h, a| {
+                let u = [(u[0].hi, u[0].lo), (u[1].hi, u[1].lo), (u[2].hi, u[2].lo)];
+                tail(q0, u, (h.hi, h.lo), a)
+            },
+        )
     }
 }
 

@@ -73,6 +73,7 @@
 #![warn(missing_docs)]
 
 pub mod align;
+pub mod batch;
 pub mod camera;
 pub mod error;
 mod exact;

@@ -14,6 +14,7 @@
 //! (`cargo test -p posekit --test accuracy -- --nocapture`) and asserts the bounds of the
 //! foundations issue.
 
+use posekit::batch::{self, Kernel};
 use posekit::{EulerSeq, Quat, Representation, Rot3};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -251,6 +252,13 @@ fn measure(rec: &Record, table: &mut Table) {
         }
         worst = worst.max(euler_error(seq, e.angles, reference));
     }
+    // The batch kernels of the Python bindings, on both instruction sets where available.
+    for kernel in [Kernel::Portable, Kernel::Avx2Fma] {
+        if kernel.is_available() {
+            measure_batch(rec, q, kernel, table);
+        }
+    }
+
     let seq = EulerSeq::new(&rec.seq).expect("fixture sequence");
     let s = scipy
         .and_then(|s| s.euler.as_ref())
@@ -270,6 +278,64 @@ fn measure(rec: &Record, table: &mut Table) {
             ulp_error(&flat, &r.matrix, 0.0),
             None,
         );
+    }
+}
+
+/// The `posekit::batch` conversions of the decoded quaternion `q` (and of the input matrix),
+/// scored as the scalar ones; their rows are named `… [batch Kernel]→output`, so the same
+/// bounds apply.
+fn measure_batch(rec: &Record, q: Quat, kernel: Kernel, table: &mut Table) {
+    let r = &rec.reference;
+    let floor = absolute_floor(rec);
+    let conv = |to: &str| format!("{} [batch {kernel:?}]→{to}", rec.input);
+    let qa = q.to_array();
+    let reference = reference_quat(r);
+    let mut worst = 0.0_f64;
+    for seq in EulerSeq::ALL {
+        let mut e = [0.0; 3];
+        let locked = batch::quat_to_euler(kernel, seq, 1.0, &qa, &mut e);
+        assert_eq!(locked, q.to_euler(seq).gimbal_lock, "gimbal flag, {seq}");
+        check_euler_ranges(seq, e, rec);
+        if locked {
+            assert_eq!(e[2], 0.0, "gimbal lock must zero the third angle");
+        }
+        worst = worst.max(euler_error(seq, e, reference));
+    }
+    table.add(conv("euler"), &rec.class, worst, None);
+
+    let mut v = [0.0; 3];
+    batch::quat_to_rotvec(kernel, 1.0, &qa, &mut v);
+    table.add(
+        conv("rotvec"),
+        &rec.class,
+        ulp_error(&v, &r.rotvec, floor),
+        None,
+    );
+
+    let mut a = [0.0; 1];
+    batch::quat_angle(kernel, &qa, &mut a);
+    table.add(
+        conv("axis-angle"),
+        &rec.class,
+        ulp_error(&a, &[r.angle], floor),
+        None,
+    );
+
+    if rec.input == "matrix" {
+        let mut m = [0.0; 4];
+        batch::matrix_to_quat(kernel, true, f64::INFINITY, &rec.values, &mut m)
+            .expect("fixture matrix");
+        table.add(conv("quat"), &rec.class, quat_error(&m, &r.quat), None);
+        if rec.class != "noisy_matrix" {
+            batch::matrix_to_quat(kernel, false, f64::INFINITY, &rec.values, &mut m)
+                .expect("unchecked");
+            table.add(
+                format!("matrix [batch {kernel:?}, unchecked]→quat"),
+                &rec.class,
+                quat_error(&m, &r.quat),
+                None,
+            );
+        }
     }
 }
 

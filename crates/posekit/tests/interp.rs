@@ -11,6 +11,7 @@
 //! `cargo test -p posekit --test interp fixture -- --nocapture` prints the measured maxima.
 
 use core::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI};
+use posekit::batch::{self, Kernel};
 use posekit::interp::{slerp, RotationSpline, Slerp};
 use posekit::{Error, Quat, Real, Vector3};
 use proptest::prelude::*;
@@ -925,19 +926,43 @@ fn fixture_slerp_within_2_ulp_of_mpmath() {
     for v in records("slerp") {
         let rec: SlerpRecord = serde_json::from_value(v).expect("slerp record");
         let s = Slerp::new(&rec.times, &keys_of(&rec.keys)).expect("fixture keys");
-        let errs = |refs: &[[Ref; 4]]| -> f64 {
-            rec.t.iter().zip(refs).fold(0.0_f64, |m, (t, r)| {
-                m.max(quat_ulps_ref(s.eval(*t).expect("t in range"), r))
-            })
-        };
-        let mut e = errs(&rec.reference);
-        if rec.ambiguous {
-            e = e.min(errs(
-                rec.ref_alt.as_ref().expect("ambiguous record has ref_alt"),
-            ));
+        // The scalar evaluation, then the batch kernels the Python bindings use.
+        let mut evaluations: Vec<Vec<Quat>> = vec![rec
+            .t
+            .iter()
+            .map(|t| s.eval(*t).expect("t in range"))
+            .collect()];
+        for kernel in [Kernel::Portable, Kernel::Avx2Fma] {
+            if kernel.is_available() {
+                let mut out = vec![0.0; 4 * rec.t.len()];
+                batch::slerp_eval(kernel, &s, &rec.t, &mut out).expect("t in range");
+                evaluations.push(
+                    out.chunks_exact(4)
+                        .map(|c| Quat::from_xyzw_unchecked(c[0], c[1], c[2], c[3]))
+                        .collect(),
+                );
+            }
         }
-        assert!(e <= 2.0, "class {}: {e} ulp", rec.class);
-        max_into(&mut worst, &rec.class, e);
+        for (k, qs) in evaluations.iter().enumerate() {
+            let errs = |refs: &[[Ref; 4]]| -> f64 {
+                qs.iter()
+                    .zip(refs)
+                    .fold(0.0_f64, |m, (q, r)| m.max(quat_ulps_ref(*q, r)))
+            };
+            let mut e = errs(&rec.reference);
+            if rec.ambiguous {
+                e = e.min(errs(
+                    rec.ref_alt.as_ref().expect("ambiguous record has ref_alt"),
+                ));
+            }
+            assert!(e <= 2.0, "class {} (evaluation {k}): {e} ulp", rec.class);
+            let class = if k == 0 {
+                rec.class.clone()
+            } else {
+                format!("{} [batch {k}]", rec.class)
+            };
+            max_into(&mut worst, &class, e);
+        }
         count += rec.t.len();
     }
     assert!(count > 300, "only {count} slerp evaluations in the fixture");
