@@ -726,6 +726,8 @@ fn optimize(
         initial_lambda,
         refinement_lambda,
         information_repair: parse_repair(information_repair)?,
+        // the linear solver: automatic (direct below the memory budget)
+        ..Options::default()
     };
     options.validate().map_err(solve_error)?;
     let callback = match callback {
