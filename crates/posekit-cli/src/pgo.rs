@@ -12,8 +12,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use posekit::Pose3;
 use posekit_pgo::{
     evaluate, initial_poses, optimize_with_callback, AnyPoseGraph, G2oFile, Initialization,
-    IterationReport, Objective, Optimizable, Options, Pose2, PoseGraph, ReadOptions, RobustKernel,
-    Solution, SolveError, StageReport, Termination,
+    IterationReport, LinearSolver, Objective, Optimizable, Options, Pose2, PoseGraph, ReadOptions,
+    RobustKernel, Solution, SolveError, StageReport, Termination,
 };
 use serde_json::{json, Value};
 use std::fmt::{self, Write as _};
@@ -56,7 +56,8 @@ is a terminal (not with --quiet or --json). At the end a summary goes to standar
   graph        {space: \"SE(3)\" | \"SE(2)\", poses, edges, odometry_edges, loop_closures,
                gauge (the fixed vertex ids)}
   options      {objective, continuation, init, robust (null or {kernel, k}),
-               max_iterations, tolerance}
+               max_iterations, tolerance, linear_solver, memory_budget_bytes}
+  linear_solver  the linear solver that ran: direct or iterative
   objective    the objective optimized (information, chordal or geodesic)
   initial, final   the objectives at the initialization and at the result, without
                kernel: {half_chi2, chordal_f, geodesic_f, objective (the optimized one)}
@@ -113,6 +114,16 @@ pub struct PgoArgs {
     #[arg(long, value_name = "X", default_value = "1e-8", value_parser = parse_tolerance)]
     tolerance: f64,
 
+    /// How the linear systems are solved: `auto` is sparse Cholesky while its factor fits
+    /// --memory-budget, else conjugate gradients with a subgraph preconditioner.
+    #[arg(long, value_enum, value_name = "HOW", default_value_t = LinearArg::Auto)]
+    linear_solver: LinearArg,
+
+    /// The most memory, in GiB, a Cholesky factor may take (with `--linear-solver auto`, and
+    /// for the preconditioner of `iterative`).
+    #[arg(long, value_name = "GIB", default_value = "3", value_parser = parse_budget)]
+    memory_budget: f64,
+
     /// Draw the trajectory before and after to OUT.png or OUT.svg (replaced atomically).
     #[arg(long, value_name = "OUT")]
     plot: Option<PathBuf>,
@@ -124,6 +135,44 @@ pub struct PgoArgs {
     /// No progress line and no summary (errors and warnings are still printed).
     #[arg(short, long)]
     quiet: bool,
+}
+
+/// `--linear-solver`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LinearArg {
+    /// Direct below the memory budget, iterative above it.
+    Auto,
+    /// Sparse Cholesky (faer, supernodal), whatever its size.
+    Direct,
+    /// Preconditioned conjugate gradients.
+    Iterative,
+}
+
+impl LinearArg {
+    const fn solver(self) -> LinearSolver {
+        match self {
+            Self::Auto => LinearSolver::Auto,
+            Self::Direct => LinearSolver::Direct,
+            Self::Iterative => LinearSolver::Iterative,
+        }
+    }
+}
+
+/// The name of the linear solver that ran, for the summary and the JSON.
+const fn linear_name(s: LinearSolver) -> &'static str {
+    match s {
+        LinearSolver::Auto => "auto",
+        LinearSolver::Direct => "direct",
+        LinearSolver::Iterative => "iterative",
+    }
+}
+
+/// `--memory-budget`: GiB, finite and > 0.
+fn parse_budget(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 && x < 1e9 => Ok(x),
+        _ => Err(format!("expected a positive number of GiB, found '{s}'")),
+    }
 }
 
 /// `--init`.
@@ -360,6 +409,7 @@ struct Report {
     edges: usize,
     odometry_edges: usize,
     gauge: Vec<u64>,
+    linear_solver: LinearSolver,
     options: Options,
     init: InitArg,
     initial: Costs,
@@ -402,6 +452,8 @@ pub fn run(args: &PgoArgs) -> Result<(), Failure> {
         kernel: args.robust,
         max_iterations: args.max_iterations,
         relative_tolerance: args.tolerance,
+        linear_solver: args.linear_solver.solver(),
+        factor_memory_budget: (args.memory_budget * (1u64 << 30) as f64) as usize,
         ..Options::default()
     };
     options
@@ -598,6 +650,7 @@ impl Job<'_> {
             edges: graph.num_edges(),
             odometry_edges,
             gauge: solution.gauge.iter().map(|&k| ids[k]).collect(),
+            linear_solver: solution.linear_solver,
             options: *options,
             init: args.init,
             initial,
@@ -747,8 +800,10 @@ fn to_text(r: &Report) -> String {
     }
     let _ = writeln!(
         s,
-        "pipeline     {pipeline} (Levenberg–Marquardt, tolerance {:e}, at most {} iterations per stage)",
-        o.relative_tolerance, o.max_iterations
+        "pipeline     {pipeline} (Levenberg–Marquardt, tolerance {:e}, at most {} iterations per stage, {} linear solves)",
+        o.relative_tolerance,
+        o.max_iterations,
+        linear_name(r.linear_solver)
     );
     let gauge: Vec<String> = r.gauge.iter().take(5).map(u64::to_string).collect();
     let _ = writeln!(
@@ -874,7 +929,10 @@ fn to_json(r: &Report) -> Value {
             })),
             "max_iterations": o.max_iterations,
             "tolerance": json_f64(o.relative_tolerance),
+            "linear_solver": linear_name(o.linear_solver),
+            "memory_budget_bytes": o.factor_memory_budget,
         },
+        "linear_solver": linear_name(r.linear_solver),
         "objective": objective_name(o.objective),
         "initial": r.initial.to_json(o.objective),
         "final": r.final_.to_json(o.objective),

@@ -141,6 +141,29 @@ fn small_grids_reach_gtsam() {
 }
 
 #[test]
+fn conjugate_gradients_reach_gtsam_too() {
+    // The direct solver by default (the factor fits); forced iterative, and with a budget
+    // too small for it (8 KiB), auto picks conjugate gradients itself.
+    let doc = reaches_gtsam(SMALL_GRID, "smallGrid3D.g2o", &[]);
+    assert_eq!(doc["linear_solver"], "direct");
+    let doc = reaches_gtsam(
+        SMALL_GRID,
+        "smallGrid3D.g2o",
+        &["--linear-solver", "iterative"],
+    );
+    assert_eq!(doc["linear_solver"], "iterative");
+    assert_eq!(doc["options"]["linear_solver"], "iterative");
+    let doc = reaches_gtsam(SMALL_GRID, "smallGrid3D.g2o", &["--memory-budget", "8e-6"]);
+    assert_eq!(doc["linear_solver"], "iterative");
+    let bad = posekit(
+        &["pgo", SMALL_GRID, "-o", "x.g2o", "--memory-budget=-1"],
+        "",
+    );
+    let err = fails(&bad, 2);
+    assert!(err.contains("positive number of GiB"), "{err}");
+}
+
+#[test]
 fn initial_costs_are_gtsams_and_se_syncs() {
     // --init file starts at the file's VERTEX poses, where the oracle evaluated GTSAM's ½χ²
     // and SE-Sync's f.
