@@ -18,6 +18,14 @@
 //! Each iteration then only zeroes the values, adds the blocks, copies them with the
 //! damping on the diagonal and runs the numeric factorisation and the two triangular solves —
 //! no allocation.
+//!
+//! Mixed precision: a system whose factor has at least [`SINGLE_PRECISION_MIN_VALUES`]
+//! values (sphere2500, torus3D, parking-garage) is factorised in single precision — 0.6 of
+//! the time — and each solve is refined in double precision (x ← x + L⁻ᵀL⁻¹(b − Ax), one
+//! or two corrections to a residual of 1e-8‖b‖; LM's steps need no more). Where single
+//! precision fails (not positive definite, or a refinement that does not contract:
+//! condition numbers beyond ~1e7, as parking-garage's), the system switches to the
+//! double-precision factor for good.
 
 // Matrix code indexes rows and columns: range loops say what they do.
 #![allow(clippy::needless_range_loop)]
@@ -228,8 +236,8 @@ fn factor_flops(g: &ordering::Graph, pos: &[usize]) -> Result<(f64, f64), Sparse
 /// A zeroed buffer with transparent huge pages requested (Linux): the factor's values are
 /// first touched by the first factorisation, and with 4 KiB pages that costs one page fault
 /// per 512 values — a third of the first factorisation on sphere2500 (19 MB of values).
-fn zeroed_with_huge_pages(len: usize) -> Vec<f64> {
-    let v = vec![0.0f64; len];
+fn zeroed_with_huge_pages<T: Copy + Default>(len: usize) -> Vec<T> {
+    let v = vec![T::default(); len];
     #[cfg(target_os = "linux")]
     {
         const HUGE: usize = 2 << 20;
@@ -245,6 +253,133 @@ fn zeroed_with_huge_pages(len: usize) -> Vec<f64> {
         }
     }
     v
+}
+
+/// Systems whose factor has at least this many values factorise in single precision first
+/// (8 MB in double): there the numeric factorisation dominates an LM iteration, and in
+/// single precision it takes ~0.6 of the time (twice the SIMD lanes, half the memory
+/// traffic); below, per-supernode overheads dominate and double precision is kept.
+const SINGLE_PRECISION_MIN_VALUES: usize = 1 << 20;
+/// Refinement stops at ‖b − (H + D)x‖ ≤ this · ‖b‖ (rounding level of the products) …
+const REFINE_TOLERANCE: f64 = 1e-8;
+/// … or gives up after this many corrections (each gains the factor's ~7 digits at
+/// condition numbers up to ~1e5, fewer above; no contraction means cond ≳ 1/ε_f32).
+const REFINE_STEPS: usize = 4;
+
+/// The single-precision Cholesky factor of a [`BlockSystem`] (same symbolic structure).
+struct SingleFactor {
+    /// `H + D` rounded to single precision.
+    h: Vec<f32>,
+    l: Vec<f32>,
+    mem: MemBuffer,
+    /// A right-hand side in single precision.
+    x: Vec<f32>,
+    /// Set once the single-precision factor failed (not positive definite, or a
+    /// refinement that does not contract): the system stays in double precision.
+    failed: bool,
+}
+
+impl SingleFactor {
+    fn new(
+        symbolic: &supernodal::SymbolicSupernodalCholesky<usize>,
+        nnz: usize,
+        max_rhs: usize,
+    ) -> Result<Self, SparseError> {
+        let req = StackReq::or(
+            supernodal::factorize_supernodal_numeric_llt_scratch::<usize, f32>(
+                symbolic,
+                Par::Seq,
+                Spec::<LltParams, f32>::default(),
+            ),
+            symbolic.solve_in_place_scratch::<f32>(max_rhs, Par::Seq),
+        );
+        let n = symbolic.nrows();
+        Ok(Self {
+            h: vec![0.0; nnz],
+            l: zeroed_with_huge_pages(symbolic.len_val()),
+            mem: MemBuffer::try_new(req).map_err(|_| SparseError::Resources)?,
+            x: vec![0.0; n * max_rhs],
+            failed: false,
+        })
+    }
+
+    /// Factorises `h` rounded to single precision; false if that is not positive definite
+    /// or leaves single precision's range.
+    fn factor(
+        &mut self,
+        col_ptr: &[usize],
+        row_idx: &[usize],
+        h: &[f64],
+        symbolic: &supernodal::SymbolicSupernodalCholesky<usize>,
+    ) -> bool {
+        for (s, &d) in self.h.iter_mut().zip(h) {
+            *s = d as f32;
+        }
+        if !self.h.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        let n = col_ptr.len() - 1;
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, col_ptr, None, row_idx);
+        let a = SparseColMatRef::new(sym, &self.h);
+        supernodal::factorize_supernodal_numeric_llt(
+            &mut self.l,
+            a,
+            LltRegularization::default(),
+            symbolic,
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+            Spec::<LltParams, f32>::default(),
+        )
+        .is_ok()
+    }
+
+    /// `x ← (LLᵀ)⁻¹ x` for `ncols` columns, in single precision.
+    fn solve(
+        &mut self,
+        symbolic: &supernodal::SymbolicSupernodalCholesky<usize>,
+        x: &mut [f64],
+        ncols: usize,
+    ) {
+        let n = symbolic.nrows();
+        let xs = &mut self.x[..n * ncols];
+        for (s, &d) in xs.iter_mut().zip(x.iter()) {
+            *s = d as f32;
+        }
+        let m = MatMut::from_column_major_slice_mut(xs, n, ncols);
+        supernodal::SupernodalLltRef::new(symbolic, &self.l).solve_in_place_with_conj(
+            Conj::No,
+            m,
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+        );
+        for (d, &s) in x.iter_mut().zip(xs.iter()) {
+            *d = f64::from(s);
+        }
+    }
+}
+
+/// `r = b − A x` for the symmetric `A` stored as its lower triangle in compressed columns.
+fn symmetric_residual(
+    col_ptr: &[usize],
+    row_idx: &[usize],
+    a: &[f64],
+    b: &[f64],
+    x: &[f64],
+    r: &mut [f64],
+) {
+    r.copy_from_slice(b);
+    for c in 0..x.len() {
+        let xc = x[c];
+        let mut dot = 0.0;
+        for k in col_ptr[c]..col_ptr[c + 1] {
+            let i = row_idx[k];
+            r[i] -= a[k] * xc;
+            if i != c {
+                dot += a[k] * x[i];
+            }
+        }
+        r[c] -= dot;
+    }
 }
 
 /// A symmetric positive definite system over a [`BlockPattern`] with `B × B` blocks: the
@@ -265,8 +400,17 @@ pub(crate) struct BlockSystem<const B: usize> {
     /// The index in `h` of each diagonal entry, in elimination order.
     diag: Vec<usize>,
     symbolic: supernodal::SymbolicSupernodalCholesky<usize>,
+    /// The double-precision factor's values (allocated when first needed: large systems
+    /// start with the single-precision factor).
     l: Vec<f64>,
     mem: MemBuffer,
+    /// The single-precision factor of large systems, refined to double precision.
+    single: Option<SingleFactor>,
+    /// Whether the last factorisation is the single-precision one.
+    in_single: bool,
+    /// The right-hand side and the residual of the refinement.
+    refine_b: Vec<f64>,
+    refine_r: Vec<f64>,
     /// The right-hand side, in elimination order.
     rhs: Vec<f64>,
     /// The solution, in elimination order (the solve works in place).
@@ -279,6 +423,16 @@ impl<const B: usize> BlockSystem<B> {
     /// The structure, the symbolic factorisation and the scratch for up to `max_rhs`
     /// right-hand sides.
     pub(crate) fn new(pattern: BlockPattern, max_rhs: usize) -> Result<Self, SparseError> {
+        Self::with_precision(pattern, max_rhs, SINGLE_PRECISION_MIN_VALUES)
+    }
+
+    /// [`BlockSystem::new`], factorising in single precision first when the factor has at
+    /// least `single_min_values` values.
+    pub(crate) fn with_precision(
+        pattern: BlockPattern,
+        max_rhs: usize,
+        single_min_values: usize,
+    ) -> Result<Self, SparseError> {
         let nb = pattern.nb;
         let n = nb * B;
         // Scalar lower CSC: column qB + c holds the diagonal block's rows qB + c .. qB + B,
@@ -360,7 +514,21 @@ impl<const B: usize> BlockSystem<B> {
             symbolic.solve_in_place_scratch::<f64>(max_rhs.max(1), par),
         );
         let mem = MemBuffer::try_new(req).map_err(|_| SparseError::Resources)?;
-        let l = zeroed_with_huge_pages(symbolic.len_val());
+        let single = if symbolic.len_val() >= single_min_values {
+            Some(SingleFactor::new(&symbolic, nnz, max_rhs.max(1))?)
+        } else {
+            None
+        };
+        let l = if single.is_some() {
+            Vec::new()
+        } else {
+            zeroed_with_huge_pages(symbolic.len_val())
+        };
+        let refine = if single.is_some() {
+            n * max_rhs.max(1)
+        } else {
+            0
+        };
         Ok(Self {
             pattern,
             col_ptr,
@@ -372,6 +540,10 @@ impl<const B: usize> BlockSystem<B> {
             symbolic,
             l,
             mem,
+            single,
+            in_single: false,
+            refine_b: vec![0.0; refine],
+            refine_r: vec![0.0; refine],
             rhs: vec![0.0; n * max_rhs.max(1)],
             x: vec![0.0; n * max_rhs.max(1)],
             max_rhs: max_rhs.max(1),
@@ -392,7 +564,8 @@ impl<const B: usize> BlockSystem<B> {
 
     /// The bytes of the factor's values.
     pub(crate) fn factor_bytes(&self) -> usize {
-        8 * self.l.len()
+        // the double-precision factor, allocated or not (it is the fallback)
+        8 * self.symbolic.len_val()
     }
 
     /// `H[v, v] += m` (only the lower triangle of `m` is read).
@@ -481,6 +654,26 @@ impl<const B: usize> BlockSystem<B> {
         if n == 0 {
             return Ok(());
         }
+        if let Some(single) = &mut self.single {
+            if !single.failed {
+                if single.factor(&self.col_ptr, &self.row_idx, &self.h, &self.symbolic) {
+                    self.in_single = true;
+                    return Ok(());
+                }
+                // Not positive definite in single precision: double from now on.
+                single.failed = true;
+            }
+        }
+        self.factor_double()
+    }
+
+    /// Factorises the (damped) `h` in double precision.
+    fn factor_double(&mut self) -> Result<(), SparseError> {
+        self.in_single = false;
+        let n = self.dim();
+        if self.l.is_empty() {
+            self.l = zeroed_with_huge_pages(self.symbolic.len_val());
+        }
         // SAFETY of the view: the pattern was built sorted, in bounds, without duplicates.
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
         let a = SparseColMatRef::new(sym, &self.h);
@@ -497,6 +690,81 @@ impl<const B: usize> BlockSystem<B> {
         .map_err(|_| SparseError::NotPositiveDefinite)
     }
 
+    /// Solves in place: `self.x[..n·ncols]` holds the right-hand sides (elimination order)
+    /// and receives the solutions. With the single-precision factor, iterative refinement
+    /// in double precision: x ← x + L⁻ᵀL⁻¹(b − (H + D)x) until the residual is at
+    /// rounding level; if it does not contract, the double-precision factor is made and
+    /// used instead.
+    fn solve_in_place(&mut self, ncols: usize) {
+        let n = self.dim();
+        if self.in_single {
+            if self.refine(ncols) {
+                return;
+            }
+            if let Some(single) = &mut self.single {
+                single.failed = true;
+            }
+            self.x[..n * ncols].copy_from_slice(&self.refine_b[..n * ncols]);
+            if self.factor_double().is_err() {
+                // The refinement already failed on this matrix, and so does the double
+                // factorisation: hand LM a non-finite step, which it rejects.
+                self.x[..n * ncols].fill(f64::NAN);
+                return;
+            }
+        }
+        let x = MatMut::from_column_major_slice_mut(&mut self.x[..n * ncols], n, ncols);
+        supernodal::SupernodalLltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
+            Conj::No,
+            x,
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+        );
+    }
+
+    /// Iterative refinement with the single-precision factor; false if it does not reach
+    /// a residual of `REFINE_TOLERANCE`·‖b‖ within `REFINE_STEPS` steps.
+    fn refine(&mut self, ncols: usize) -> bool {
+        let n = self.dim();
+        let Some(single) = &mut self.single else {
+            return false;
+        };
+        let (b, r, x) = (
+            &mut self.refine_b[..n * ncols],
+            &mut self.refine_r[..n * ncols],
+            &mut self.x[..n * ncols],
+        );
+        b.copy_from_slice(x);
+        single.solve(&self.symbolic, x, ncols);
+        for col in 0..ncols {
+            let (bc, rc, xc) = (
+                &b[col * n..(col + 1) * n],
+                &mut r[col * n..(col + 1) * n],
+                &mut x[col * n..(col + 1) * n],
+            );
+            let bnorm = bc.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let mut converged = false;
+            for _ in 0..REFINE_STEPS {
+                symmetric_residual(&self.col_ptr, &self.row_idx, &self.h, bc, xc, rc);
+                let rnorm = rc.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if !rnorm.is_finite() {
+                    return false;
+                }
+                if rnorm <= REFINE_TOLERANCE * bnorm {
+                    converged = true;
+                    break;
+                }
+                single.solve(&self.symbolic, rc, 1);
+                for (xi, ri) in xc.iter_mut().zip(rc.iter()) {
+                    *xi += ri;
+                }
+            }
+            if !converged {
+                return false;
+            }
+        }
+        true
+    }
+
     /// Solves `(H + D) x = rhs` with the last factorisation for the first `ncols` right-hand
     /// sides (which are kept: a rejected step solves again with another damping);
     /// `out[col][v]` receives the block of variable `v` (in variable order).
@@ -507,15 +775,7 @@ impl<const B: usize> BlockSystem<B> {
             return;
         }
         self.x[..n * ncols].copy_from_slice(&self.rhs[..n * ncols]);
-        {
-            let x = MatMut::from_column_major_slice_mut(&mut self.x[..n * ncols], n, ncols);
-            supernodal::SupernodalLltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
-                Conj::No,
-                x,
-                Par::Seq,
-                MemStack::new(&mut self.mem),
-            );
-        }
+        self.solve_in_place(ncols);
         for (col, o) in out.iter_mut().enumerate().take(ncols) {
             for (v, block) in o.iter_mut().enumerate().take(self.pattern.nb) {
                 let base = col * n + self.pattern.pos[v] * B;
@@ -540,15 +800,7 @@ impl<const B: usize> BlockSystem<B> {
                 self.x[base..base + B].copy_from_slice(&rhs[col * nb + v]);
             }
         }
-        {
-            let x = MatMut::from_column_major_slice_mut(&mut self.x[..n * ncols], n, ncols);
-            supernodal::SupernodalLltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
-                Conj::No,
-                x,
-                Par::Seq,
-                MemStack::new(&mut self.mem),
-            );
-        }
+        self.solve_in_place(ncols);
         for col in 0..ncols {
             for v in 0..nb {
                 let base = col * n + self.pattern.pos[v] * B;
@@ -640,5 +892,105 @@ mod tests {
             (s.quadratic_form(&x) - dense_q).abs()
         };
         assert!(xq < 1e-12);
+    }
+
+    /// A chain of `nb` 3×3 blocks with loop closures, `H` = its weighted graph Laplacian ⊗ I
+    /// with the first block anchored, every other edge's weight scaled by `weak`; returns the
+    /// system (single precision forced if `single`) and its dense copy.
+    fn chain_system(nb: usize, weak: f64, single: bool) -> (BlockSystem<3>, Vec<Vec<f64>>) {
+        let mut pairs: Vec<(usize, usize)> = (1..nb).map(|v| (v - 1, v)).collect();
+        pairs.extend((7..nb).step_by(5).map(|v| (v - 7, v)));
+        let (pattern, slots) = BlockPattern::new(nb, &pairs).unwrap();
+        let mut s =
+            BlockSystem::<3>::with_precision(pattern, 1, if single { 0 } else { usize::MAX })
+                .unwrap();
+        let n = 3 * nb;
+        let mut dense = vec![vec![0.0; n]; n];
+        s.clear();
+        let mut deg = vec![0.0; nb];
+        for (k, &(a, b)) in pairs.iter().enumerate() {
+            let w = (1.0 + 0.1 * (k % 7) as f64) * if k % 2 == 1 { weak } else { 1.0 };
+            let m = [[-w, 0.0, 0.0], [0.0, -w, 0.0], [0.0, 0.0, -w]];
+            s.add_off_diagonal(slots[k], a, b, &m);
+            for r in 0..3 {
+                dense[3 * a + r][3 * b + r] -= w;
+                dense[3 * b + r][3 * a + r] -= w;
+            }
+            deg[a] += w;
+            deg[b] += w;
+        }
+        for v in 0..nb {
+            let e = deg[v] + if v == 0 { 1.0 } else { 0.0 };
+            let m = [[e, 0.0, 0.0], [0.0, e, 0.0], [0.0, 0.0, e]];
+            s.add_diagonal(v, &m);
+            for r in 0..3 {
+                for c in 0..3 {
+                    dense[3 * v + r][3 * v + c] += m[r][c];
+                }
+            }
+            s.add_rhs(v, 0, &[1.0, (v % 3) as f64, -0.5]);
+        }
+        (s, dense)
+    }
+
+    /// The normwise backward error ‖Hx − b‖∞ / (‖H‖∞‖x‖∞ + ‖b‖∞) of a solution.
+    fn residual(dense: &[Vec<f64>], x: &[[f64; 3]]) -> f64 {
+        let n = dense.len();
+        let b = |r: usize| [1.0, ((r / 3) % 3) as f64, -0.5][r % 3];
+        let h_norm = dense
+            .iter()
+            .map(|row| row.iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let x_norm = x.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+        let r = (0..n)
+            .map(|r| {
+                let hx: f64 = (0..n).map(|c| dense[r][c] * x[c / 3][c % 3]).sum();
+                (hx - b(r)).abs()
+            })
+            .fold(0.0, f64::max);
+        r / (h_norm * x_norm + 2.0)
+    }
+
+    #[test]
+    fn single_precision_factor_is_refined_to_double() {
+        // Well conditioned: the single-precision factor plus refinement.
+        let (mut s, dense) = chain_system(60, 0.5, true);
+        s.factor(|_| 0.0).unwrap();
+        assert!(s.in_single);
+        let mut x = vec![[0.0; 3]; 60];
+        s.solve(1, &mut [&mut x]);
+        assert!(s.in_single, "the refinement converged");
+        let r = residual(&dense, &x);
+        assert!(r < 1e-9, "backward error {r}");
+        // The same system in double precision: a smaller residual, but the same solution
+        // to the refinement's accuracy.
+        let (mut d, _) = chain_system(60, 0.5, false);
+        d.factor(|_| 0.0).unwrap();
+        let mut y = vec![[0.0; 3]; 60];
+        d.solve(1, &mut [&mut y]);
+        assert!(!d.in_single && residual(&dense, &y) < 1e-15);
+    }
+
+    #[test]
+    fn ill_conditioned_systems_fall_back_to_double_precision() {
+        // Every other edge 1e-9 as stiff as the rest (parking-garage's information spans
+        // 1e-10): condition number ~1e12, beyond single precision's reach (not positive
+        // definite there, or a refinement that does not contract); the double-precision
+        // factor takes over, and the system stays there.
+        let (mut s, dense) = chain_system(60, 1e-9, true);
+        s.factor(|_| 0.0).unwrap();
+        let mut x = vec![[0.0; 3]; 60];
+        s.solve(1, &mut [&mut x]);
+        assert!(!s.in_single && s.single.as_ref().is_some_and(|f| f.failed));
+        assert!(
+            residual(&dense, &x) < 1e-9,
+            "residual {}",
+            residual(&dense, &x)
+        );
+        s.factor(|_| 0.0).unwrap();
+        assert!(
+            !s.in_single,
+            "a failed single-precision factor is not tried again"
+        );
     }
 }
