@@ -28,6 +28,10 @@ pub enum Kernel {
     /// x86-64 with AVX2 and FMA. Chosen only if the CPU has both (checked at run time, and
     /// again by every function, which falls back to [`Kernel::Portable`] without them).
     Avx2Fma,
+    /// x86-64 with AVX-512 (F, VL, DQ) besides AVX2 and FMA: [`quat_to_euler`] on eight
+    /// lanes (its 32 registers hold the three atan2 without spilling); every other
+    /// function runs as [`Kernel::Avx2Fma`]. Re-checked by every function, as that one.
+    Avx512,
 }
 
 impl Kernel {
@@ -39,7 +43,9 @@ impl Kernel {
     /// ```
     #[must_use]
     pub fn detect() -> Self {
-        if Kernel::Avx2Fma.is_available() {
+        if Kernel::Avx512.is_available() {
+            Kernel::Avx512
+        } else if Kernel::Avx2Fma.is_available() {
             Kernel::Avx2Fma
         } else {
             Kernel::Portable
@@ -52,6 +58,7 @@ impl Kernel {
         match self {
             Kernel::Portable => true,
             Kernel::Avx2Fma => fma_available(),
+            Kernel::Avx512 => avx512_available(),
         }
     }
 }
@@ -66,8 +73,22 @@ fn fma_available() -> bool {
     false
 }
 
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+fn avx512_available() -> bool {
+    fma_available()
+        && std::is_x86_feature_detected!("avx512f")
+        && std::is_x86_feature_detected!("avx512vl")
+        && std::is_x86_feature_detected!("avx512dq")
+}
+
+#[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+fn avx512_available() -> bool {
+    false
+}
+
 /// Defines `pub fn $name(kernel, args) -> R` that runs `$imp::<Plain>` or, compiled with
-/// AVX2 and FMA enabled, `$imp::<Fused>`; the fused variant only where the CPU has them.
+/// AVX2 and FMA enabled, `$imp::<Fused>` (for [`Kernel::Avx2Fma`] and [`Kernel::Avx512`]);
+/// the fused variant only where the CPU has them.
 macro_rules! dispatch {
     ($(#[$m:meta])* $vis:vis fn $name:ident($($a:ident: $t:ty),*) -> $r:ty = $imp:ident;) => {
         $(#[$m])*
@@ -78,7 +99,7 @@ macro_rules! dispatch {
                 unsafe fn fused($($a: $t),*) -> $r {
                     $imp::<Fused>($($a),*)
                 }
-                if kernel == Kernel::Avx2Fma && fma_available() {
+                if kernel != Kernel::Portable && fma_available() {
                     // SAFETY: the CPU has AVX2 and FMA (checked just above).
                     return unsafe { fused($($a),*) };
                 }
@@ -280,6 +301,87 @@ fn atan2_pair<S: Arith>(y: f64, x: f64) -> P2 {
     (sign * h, sign * l)
 }
 
+/// atan2(y, x) reduced to t = `num`/(`den` + `den_lo`) (|t| ≤ ½, or t ∈ [−⅓, 0] with π/4
+/// added when `reduce`) and the quadrant: the first half of [`atan2_pair`], so that the
+/// reciprocals of several denominators can be formed together.
+#[derive(Clone, Copy)]
+struct Atan2Arg {
+    num: f64,
+    den: f64,
+    den_lo: f64,
+    reduce: bool,
+    swap: bool,
+    neg_x: bool,
+    neg_y: bool,
+}
+
+/// The reduction of atan2(y, x), as in [`atan2_pair`].
+#[inline(always)]
+fn atan2_arg(y: f64, x: f64) -> Atan2Arg {
+    let (ay, ax) = (y.abs(), x.abs());
+    let swap = ay > ax;
+    let n = if swap { ax } else { ay };
+    let d = if swap { ay } else { ax };
+    let reduce = n + n > d;
+    let (num, den, den_lo) = if reduce {
+        let (s, e) = two_sum(n, d);
+        (n - d, s, e)
+    } else {
+        (n, if d == 0.0 { 1.0 } else { d }, 0.0)
+    };
+    Atan2Arg {
+        num,
+        den,
+        den_lo,
+        reduce,
+        swap,
+        neg_x: x.is_sign_negative(),
+        neg_y: y.is_sign_negative(),
+    }
+}
+
+/// The second half of [`atan2_pair`], with an approximate reciprocal `r` of `a.den`
+/// (relative error up to ~2⁻⁴⁸) in place of its two divisions.
+///
+/// t = num·r is then off by δ ≈ rem/den (a few ulps of t), where rem = num − t·den is
+/// formed as in [`atan2_pair`] (exact, or rounded once: it only feeds the correction), and
+/// atan(t + δ) = atan t + δ/(1 + t²) + O(δ²): the correction uses rem·r and 1/(1 + s) by
+/// its series to s⁴ (relative error ≤ s⁵ ≤ 2⁻¹⁰ on a term of a few ulps of t, s ≤ ¼).
+#[inline(always)]
+fn atan2_finish<S: Arith>(a: Atan2Arg, r: f64) -> P2 {
+    let t = a.num * r;
+    let (p, e) = S::two_prod(t, a.den);
+    let rem = ((a.num - p) - e) - t * a.den_lo;
+    let s = t * t;
+    let mut poly = ATAN[12];
+    for c in ATAN[..12].iter().rev() {
+        poly = S::madd(poly, s, *c);
+    }
+    let mut inv1s = s - 1.0;
+    inv1s = S::madd(inv1s, s, 1.0);
+    inv1s = S::madd(inv1s, s, -1.0);
+    inv1s = S::madd(inv1s, s, 1.0);
+    let corr = (rem * r) * inv1s;
+    let tail = S::madd(t * s, poly, corr);
+    let (r_hi, r_lo) = fast_two_sum(t, tail);
+    let (r_hi, r_lo) = if a.reduce {
+        let (h, l) = fast_two_sum(FRAC_PI_4, r_hi);
+        fast_two_sum(h, l + (FRAC_PI_4_LO + r_lo))
+    } else {
+        (r_hi, r_lo)
+    };
+    let (k_hi, k_lo, sigma) = match (a.swap, a.neg_x) {
+        (false, false) => (0.0, 0.0, 1.0),
+        (true, false) => (FRAC_PI_2, FRAC_PI_2_LO, -1.0),
+        (true, true) => (FRAC_PI_2, FRAC_PI_2_LO, 1.0),
+        (false, true) => (PI, PI_LO, -1.0),
+    };
+    let (h, l) = two_sum(k_hi, sigma * r_hi);
+    let (h, l) = fast_two_sum(h, l + (k_lo + sigma * r_lo));
+    let sign = if a.neg_y { -1.0 } else { 1.0 };
+    (sign * h, sign * l)
+}
+
 /// atan2 rounded to f64, Portable arithmetic (for tests and scalar callers).
 #[doc(hidden)]
 #[must_use]
@@ -293,38 +395,37 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 
 /// Items per block: four lanes of f64 (one AVX2 register).
 const LANES: usize = 4;
-type V = [f64; LANES];
 
 #[inline(always)]
-fn lanes(mut f: impl FnMut(usize) -> f64) -> V {
-    [f(0), f(1), f(2), f(3)]
+fn lanes<const L: usize>(f: impl FnMut(usize) -> f64) -> [f64; L] {
+    core::array::from_fn(f)
 }
 
-/// Runs `block(inputs, outputs)` over blocks of [`LANES`] items of widths `IW`, `OW`
-/// (structure of arrays: `inputs[component][lane]`, and the number of real lanes); the last
-/// partial block is padded with copies of `pad`. Returns a mask per block of lanes that `block` could not handle, which
-/// `fallback(item, input, output)` then redoes.
+/// Runs `block(inputs, outputs)` over blocks of `L` items of widths `IW`, `OW` (structure
+/// of arrays: `inputs[component][lane]`, and the number of real lanes); the last partial
+/// block is padded with copies of `pad`. Returns a mask per block of lanes that `block`
+/// could not handle, which `fallback(item, input, output)` then redoes.
 #[inline(always)]
-fn run_blocks<const IW: usize, const OW: usize>(
+fn run_blocks<const IW: usize, const OW: usize, const L: usize>(
     input: &[f64],
     out: &mut [f64],
     pad: [f64; IW],
-    mut block: impl FnMut(&[V; IW], &mut [V; OW], usize) -> [bool; LANES],
+    mut block: impl FnMut(&[[f64; L]; IW], &mut [[f64; L]; OW], usize) -> [bool; L],
     mut fallback: impl FnMut(usize, &[f64], &mut [f64]),
 ) {
     let n = (input.len() / IW).min(out.len() / OW);
-    let full = n / LANES;
+    let full = n / L;
     for (b, (x, o)) in input
-        .chunks_exact(IW * LANES)
-        .zip(out.chunks_exact_mut(OW * LANES))
+        .chunks_exact(IW * L)
+        .zip(out.chunks_exact_mut(OW * L))
         .take(full)
         .enumerate()
     {
-        run_block(b * LANES, x, o, LANES, pad, &mut block, &mut fallback);
+        run_block(b * L, x, o, L, pad, &mut block, &mut fallback);
     }
-    let rest = n - full * LANES;
+    let rest = n - full * L;
     if rest > 0 {
-        let base = full * LANES;
+        let base = full * L;
         run_block(
             base,
             &input[base * IW..n * IW],
@@ -340,22 +441,22 @@ fn run_blocks<const IW: usize, const OW: usize>(
 /// One block of [`run_blocks`]: `count` items from `x` (padded), into `o`. A function,
 /// not a closure, so that it inlines into the caller and gets its target features.
 #[inline(always)]
-fn run_block<const IW: usize, const OW: usize>(
+fn run_block<const IW: usize, const OW: usize, const L: usize>(
     base: usize,
     x: &[f64],
     o: &mut [f64],
     count: usize,
     pad: [f64; IW],
-    block: &mut impl FnMut(&[V; IW], &mut [V; OW], usize) -> [bool; LANES],
+    block: &mut impl FnMut(&[[f64; L]; IW], &mut [[f64; L]; OW], usize) -> [bool; L],
     fallback: &mut impl FnMut(usize, &[f64], &mut [f64]),
 ) {
-    let mut inp = [[0.0; LANES]; IW];
-    for l in 0..LANES {
+    let mut inp = [[0.0; L]; IW];
+    for l in 0..L {
         for c in 0..IW {
             inp[c][l] = if l < count { x[l * IW + c] } else { pad[c] };
         }
     }
-    let mut res = [[0.0; LANES]; OW];
+    let mut res = [[0.0; L]; OW];
     let slow = block(&inp, &mut res, count);
     for l in 0..count {
         for c in 0..OW {
@@ -386,27 +487,63 @@ fn quat_of(x: &[f64]) -> Quat {
 // Quaternion → Euler angles
 // =============================================================================================
 
-dispatch! {
-    /// [`Quat::to_euler`] of every quaternion `[x, y, z, w]` of `quats` (unit, finite) in
-    /// `seq`, each angle times `unit` (1, or 180/π for degrees), into `out` (3 per item).
-    /// Returns true if any item is at gimbal lock.
-    ///
-    /// ```
-    /// use posekit::batch::{quat_to_euler, Kernel};
-    /// use posekit::EulerSeq;
-    /// let h = 0.5_f64.sqrt();
-    /// let mut out = [0.0; 6];
-    /// let locked = quat_to_euler(Kernel::detect(), EulerSeq::new("xyz")?, 1.0,
-    ///     &[0.0, 0.0, h, h, 0.0, h, 0.0, h], &mut out);
-    /// assert!(locked);
-    /// assert!((out[2] - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
-    /// # Ok::<(), posekit::Error>(())
-    /// ```
-    pub fn quat_to_euler(seq: EulerSeq, unit: f64, quats: &[f64], out: &mut [f64]) -> bool = euler_impl;
+/// [`Quat::to_euler`] of every quaternion `[x, y, z, w]` of `quats` (unit, finite) in
+/// `seq`, each angle times `unit` (1, or 180/π for degrees), into `out` (3 per item).
+/// Returns true if any item is at gimbal lock.
+///
+/// ```
+/// use posekit::batch::{quat_to_euler, Kernel};
+/// use posekit::EulerSeq;
+/// let h = 0.5_f64.sqrt();
+/// let mut out = [0.0; 6];
+/// let locked = quat_to_euler(Kernel::detect(), EulerSeq::new("xyz")?, 1.0,
+///     &[0.0, 0.0, h, h, 0.0, h, 0.0, h], &mut out);
+/// assert!(locked);
+/// assert!((out[2] - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+/// # Ok::<(), posekit::Error>(())
+/// ```
+pub fn quat_to_euler(
+    kernel: Kernel,
+    seq: EulerSeq,
+    unit: f64,
+    quats: &[f64],
+    out: &mut [f64],
+) -> bool {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    {
+        #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq")]
+        unsafe fn wide(seq: EulerSeq, unit: f64, quats: &[f64], out: &mut [f64]) -> bool {
+            euler_impl::<Fused, 8>(seq, unit, quats, out)
+        }
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn fused(seq: EulerSeq, unit: f64, quats: &[f64], out: &mut [f64]) -> bool {
+            euler_impl::<Fused, LANES>(seq, unit, quats, out)
+        }
+        if kernel == Kernel::Avx512 && avx512_available() {
+            // SAFETY: the CPU has AVX-512F/VL/DQ, AVX2 and FMA (checked just above).
+            return unsafe { wide(seq, unit, quats, out) };
+        }
+        if kernel != Kernel::Portable && fma_available() {
+            // SAFETY: the CPU has AVX2 and FMA (checked just above).
+            return unsafe { fused(seq, unit, quats, out) };
+        }
+    }
+    let _ = kernel;
+    euler_impl::<Plain, LANES>(seq, unit, quats, out)
 }
 
+/// At or below this ratio min(‖(a, b)‖, ‖(c, d)‖) / max(…) an item may be at gimbal lock
+/// (the scalar test is min ≤ ε/2·√(ab² + cd²) ≤ ε/√2·max); above it, it is not, and the
+/// scalar test's square root is skipped.
+const NEAR_LOCK: f64 = f64::EPSILON * 2.0;
+
 #[inline(always)]
-fn euler_impl<S: Arith>(seq: EulerSeq, unit: f64, quats: &[f64], out: &mut [f64]) -> bool {
+fn euler_impl<S: Arith, const L: usize>(
+    seq: EulerSeq,
+    unit: f64,
+    quats: &[f64],
+    out: &mut [f64],
+) -> bool {
     // As Quat::to_euler: the extrinsic order, the proper-Euler form, the parity.
     let [s0, s1, s2] = seq.axes();
     let extrinsic = seq.is_extrinsic();
@@ -421,14 +558,14 @@ fn euler_impl<S: Arith>(seq: EulerSeq, unit: f64, quats: &[f64], out: &mut [f64]
     let parity = if (i + 1) % 3 == j { 1.0 } else { -1.0 };
     let locked_sign = if extrinsic { -1.0 } else { 1.0 };
     let mut any_lock = false;
-    run_blocks::<4, 3>(
+    run_blocks::<4, 3, L>(
         quats,
         out,
         IDENTITY,
         #[inline(always)]
         |q, o, count| {
             let w = &q[3];
-            let (a, b, c, d) = if proper {
+            let (a, b, c, d): ([f64; L], [f64; L], [f64; L], [f64; L]) = if proper {
                 (
                     *w,
                     q[i],
@@ -458,25 +595,72 @@ fn euler_impl<S: Arith>(seq: EulerSeq, unit: f64, quats: &[f64], out: &mut [f64]
                     ),
                 )
             };
-            let mut locks = [false; LANES];
-            for l in 0..LANES {
-                let ab = (a[l] * a[l] + b[l] * b[l]).sqrt();
-                let cd = (c[l] * c[l] + d[l] * d[l]).sqrt();
-                let m = atan2_pair::<S>(cd, ab);
-                let hs = atan2_pair::<S>(b[l], a[l]);
-                let hd = atan2_pair::<S>(d[l], c[l]);
-                let tiny = f64::EPSILON * 0.5 * (ab * ab + cd * cd).sqrt();
+            // The three denominators (recomputed with the rest of the reduction below:
+            // kept as plain lanes here, so that both loops vectorise).
+            let mut ab = [0.0; L];
+            let mut cd = [0.0; L];
+            let mut dm = [0.0; L];
+            let mut ds = [0.0; L];
+            let mut dd = [0.0; L];
+            let mut shared = true;
+            let mut near = false;
+            for l in 0..L {
+                // Rounded as the scalar conversion (no FMA): the gimbal test compares them.
+                ab[l] = (a[l] * a[l] + b[l] * b[l]).sqrt();
+                cd[l] = (c[l] * c[l] + d[l] * d[l]).sqrt();
+                dm[l] = atan2_arg(cd[l], ab[l]).den;
+                ds[l] = atan2_arg(b[l], a[l]).den;
+                dd[l] = atan2_arg(d[l], c[l]).den;
+                let lo = dm[l].min(ds[l]).min(dd[l]);
+                let hi = dm[l].max(ds[l]).max(dd[l]);
+                shared &= lo >= SHARED_MIN && hi <= SHARED_MAX;
+                let (mn, mx) = (ab[l].min(cd[l]), ab[l].max(cd[l]));
+                near |= !(mn > NEAR_LOCK * mx && (LOCK_TEST_MIN..=LOCK_TEST_MAX).contains(&mx));
+            }
+            // One division for the three denominators where their product stays normal
+            // (every unit quaternion away from exact gimbal lock), else three.
+            let mut rm = [0.0; L];
+            let mut rs = [0.0; L];
+            let mut rd = [0.0; L];
+            if shared {
+                for l in 0..L {
+                    let p = ds[l] * dd[l];
+                    let inv = 1.0 / (p * dm[l]);
+                    let im = inv * dm[l];
+                    rm[l] = inv * p;
+                    rs[l] = im * dd[l];
+                    rd[l] = im * ds[l];
+                }
+            } else {
+                for l in 0..L {
+                    rm[l] = 1.0 / dm[l];
+                    rs[l] = 1.0 / ds[l];
+                    rd[l] = 1.0 / dd[l];
+                }
+            }
+            // The scalar gimbal test where it may hold; elsewhere it is known false.
+            let mut locks = [false; L];
+            let mut cd_tiny = [false; L];
+            if near {
+                for l in 0..L {
+                    let tiny = f64::EPSILON * 0.5 * (ab[l] * ab[l] + cd[l] * cd[l]).sqrt();
+                    cd_tiny[l] = cd[l] <= tiny;
+                    locks[l] = cd_tiny[l] || ab[l] <= tiny;
+                }
+            }
+            for l in 0..L {
+                let m = atan2_finish::<S>(atan2_arg(cd[l], ab[l]), rm[l]);
+                let hs = atan2_finish::<S>(atan2_arg(b[l], a[l]), rs[l]);
+                let hd = atan2_finish::<S>(atan2_arg(d[l], c[l]), rd[l]);
                 // The outer angles, each from the pair sum/difference rounded once.
                 let (dh, dl) = two_sum(hs.0, -hd.0);
                 let diff = dh + (dl + (hs.1 - hd.1));
                 let (sh, sl) = two_sum(hs.0, hd.0);
                 let sum = sh + (sl + (hs.1 + hd.1));
-                let cd_tiny = cd <= tiny;
-                let ab_tiny = ab <= tiny;
                 // As the scalar conversion: at gimbal lock the first angle from the pair that
                 // is left, the third 0; then the Tait–Bryan parity on the third.
-                let lock = cd_tiny || ab_tiny;
-                let locked = if cd_tiny {
+                let lock = locks[l];
+                let locked = if cd_tiny[l] {
                     2.0 * hs.0
                 } else {
                     2.0 * hd.0 * locked_sign
@@ -513,16 +697,24 @@ fn euler_impl<S: Arith>(seq: EulerSeq, unit: f64, quats: &[f64], out: &mut [f64]
                 for c in 0..3 {
                     o[c][l] = e[c] * unit;
                 }
-                locks[l] = lock;
             }
             any_lock |= locks[..count].iter().any(|&x| x);
-            [false; LANES]
+            [false; L]
         },
         #[inline(always)]
         |_, _, _| {},
     );
     any_lock
 }
+
+/// The range of the three atan2 denominators in which one reciprocal of their product
+/// serves all three (the product and its partial products stay normal and finite).
+const SHARED_MIN: f64 = 1.0e-90;
+const SHARED_MAX: f64 = 1.0e90;
+/// The range of max(‖(a, b)‖, ‖(c, d)‖) in which the scalar gimbal test's squares neither
+/// underflow nor overflow, so that [`NEAR_LOCK`] bounds it.
+const LOCK_TEST_MIN: f64 = 1.0e-120;
+const LOCK_TEST_MAX: f64 = 1.0e150;
 
 /// (−2π, 2π] to (−π, π], as the scalar conversion.
 #[inline(always)]
@@ -566,7 +758,7 @@ dispatch! {
 
 #[inline(always)]
 fn rotvec_impl<S: Arith>(unit: f64, quats: &[f64], out: &mut [f64]) {
-    run_blocks::<4, 3>(
+    run_blocks::<4, 3, LANES>(
         quats,
         out,
         IDENTITY,
@@ -625,7 +817,7 @@ dispatch! {
 
 #[inline(always)]
 fn angle_impl<S: Arith>(quats: &[f64], out: &mut [f64]) {
-    run_blocks::<4, 1>(
+    run_blocks::<4, 1, LANES>(
         quats,
         out,
         IDENTITY,
@@ -697,7 +889,7 @@ fn matrix_impl<S: Arith>(
     let eye = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
     // Orthonormal to rounding (as the scalar validation decides): no projection.
     let rounding = 16.0 * f64::EPSILON;
-    run_blocks::<9, 4>(
+    run_blocks::<9, 4, LANES>(
         mats,
         out,
         eye,
@@ -955,5 +1147,63 @@ mod tests {
             worst[0], worst[1]
         );
         assert!(worst[0] <= 1.0 && worst[1] <= 1.0, "{worst:?}");
+    }
+    /// The reciprocal form of the Euler kernel: within an ulp of libm with reciprocals off
+    /// by up to 8 ulp (the shared one is off by ≤ 5).
+    #[test]
+    fn atan2_from_an_inexact_reciprocal_is_within_an_ulp_of_libm() {
+        let mut worst = 0.0_f64;
+        for (k, (y, x)) in inputs().into_iter().enumerate() {
+            let arg = atan2_arg(y, x);
+            let r = (1.0 / arg.den) * (1.0 + ((k % 17) as f64 - 8.0) * f64::EPSILON);
+            let want = y.atan2(x);
+            let a = atan2_finish::<Plain>(arg, r).0;
+            assert_eq!(a.is_sign_negative(), want.is_sign_negative(), "{y}, {x}");
+            worst = worst.max(ulps(a, want));
+            if fma_available() {
+                worst = worst.max(ulps(atan2_finish::<Fused>(arg, r).0, want));
+            }
+        }
+        println!("atan2 from an inexact reciprocal vs libm: max {worst:.3} ulp");
+        assert!(worst <= 1.0, "{worst}");
+    }
+
+    /// The gimbal flag (skipped square root, shared or separate reciprocals) is the scalar
+    /// one on every kernel, at and near lock and at extreme magnitudes.
+    #[test]
+    fn euler_gimbal_flag_matches_the_scalar_test() {
+        let mut q = Vec::new();
+        let h = 0.5_f64.sqrt();
+        for e in [
+            0.0_f64, 1e-300, 1e-200, 1e-100, 1e-17, 5e-17, 1e-16, 2e-16, 1e-15, 1e-8,
+        ] {
+            for (a, b) in [(e, 0.0), (0.0, e), (e, e), (e, -e)] {
+                let (c, w) = ((1.0_f64 - a * a - b * b).max(0.0).sqrt(), 0.0);
+                q.extend([a, b, c, w, a, b, h, h, h * (1.0 + a), h, h * (1.0 - b), h]);
+                q.extend([0.0, 0.0, 0.0, 0.0, 5e-324, 0.0, 0.0, 0.0]);
+            }
+        }
+        let n = q.len() / 4;
+        for seq in EulerSeq::ALL {
+            for kernel in [Kernel::Portable, Kernel::Avx2Fma, Kernel::Avx512] {
+                if !kernel.is_available() {
+                    continue;
+                }
+                for i in 0..n {
+                    let x = &q[4 * i..4 * i + 4];
+                    let want = quat_of(x).to_euler(seq).gimbal_lock;
+                    // Alone, and in a block of unremarkable items (the block-wide branches).
+                    let mut block = [0.1, 0.2, 0.3, 0.927_361_849_549_570_4_f64].repeat(7);
+                    block.splice(12..16, x.iter().copied());
+                    let mut out = vec![0.0; 3 * block.len() / 4];
+                    assert_eq!(
+                        quat_to_euler(kernel, seq, 1.0, &block, &mut out),
+                        want,
+                        "{seq} {kernel:?} {x:?}"
+                    );
+                    assert_eq!(quat_to_euler(kernel, seq, 1.0, x, &mut [0.0; 3]), want);
+                }
+            }
+        }
     }
 }

@@ -252,8 +252,8 @@ fn measure(rec: &Record, table: &mut Table) {
         }
         worst = worst.max(euler_error(seq, e.angles, reference));
     }
-    // The batch kernels of the Python bindings, on both instruction sets where available.
-    for kernel in [Kernel::Portable, Kernel::Avx2Fma] {
+    // The batch kernels of the Python bindings, on every instruction set available.
+    for kernel in [Kernel::Portable, Kernel::Avx2Fma, Kernel::Avx512] {
         if kernel.is_available() {
             measure_batch(rec, q, kernel, table);
         }

@@ -932,7 +932,7 @@ fn fixture_slerp_within_2_ulp_of_mpmath() {
             .iter()
             .map(|t| s.eval(*t).expect("t in range"))
             .collect()];
-        for kernel in [Kernel::Portable, Kernel::Avx2Fma] {
+        for kernel in [Kernel::Portable, Kernel::Avx2Fma, Kernel::Avx512] {
             if kernel.is_available() {
                 let mut out = vec![0.0; 4 * rec.t.len()];
                 batch::slerp_eval(kernel, &s, &rec.t, &mut out).expect("t in range");
