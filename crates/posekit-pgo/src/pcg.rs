@@ -253,7 +253,9 @@ impl<const B: usize> PcgSystem<B> {
             if pattern.estimated_factor_bytes(B) > budget {
                 return Ok(None);
             }
-            let sys = BlockSystem::<B>::new(pattern, max_rhs)?;
+            // Double precision: a preconditioner is applied many times per step, and its
+            // budget is counted in double-precision bytes.
+            let sys = BlockSystem::<B>::with_precision(pattern, max_rhs, usize::MAX)?;
             if sys.factor_bytes() as f64 > budget {
                 return Ok(None);
             }

@@ -260,11 +260,13 @@ fn zeroed_with_huge_pages<T: Copy + Default>(len: usize) -> Vec<T> {
 /// single precision it takes ~0.6 of the time (twice the SIMD lanes, half the memory
 /// traffic); below, per-supernode overheads dominate and double precision is kept.
 const SINGLE_PRECISION_MIN_VALUES: usize = 1 << 20;
-/// Refinement stops at ‖b − (H + D)x‖ ≤ this · ‖b‖ (rounding level of the products) …
+/// Refinement accepts x once ‖b − Ax‖ ≤ this · ‖b‖ (an LM step needs no more: the model
+/// decrease it implies is then exact to 1e-8) or ≤ √n·ε·‖A‖_F·‖x‖ (LAPACK dsposv's test:
+/// a double-precision factorisation would not do better) …
 const REFINE_TOLERANCE: f64 = 1e-8;
-/// … or gives up after this many corrections (each gains the factor's ~7 digits at
-/// condition numbers up to ~1e5, fewer above; no contraction means cond ≳ 1/ε_f32).
-const REFINE_STEPS: usize = 4;
+/// … and gives up after this many corrections, or as soon as one fails to halve the
+/// residual (each gains ~−log₁₀(cond·ε_f32) digits: no contraction means cond ≳ 1e7).
+const REFINE_STEPS: usize = 6;
 
 /// The single-precision Cholesky factor of a [`BlockSystem`] (same symbolic structure).
 struct SingleFactor {
@@ -274,9 +276,6 @@ struct SingleFactor {
     mem: MemBuffer,
     /// A right-hand side in single precision.
     x: Vec<f32>,
-    /// Set once the single-precision factor failed (not positive definite, or a
-    /// refinement that does not contract): the system stays in double precision.
-    failed: bool,
 }
 
 impl SingleFactor {
@@ -299,7 +298,6 @@ impl SingleFactor {
             l: zeroed_with_huge_pages(symbolic.len_val()),
             mem: MemBuffer::try_new(req).map_err(|_| SparseError::Resources)?,
             x: vec![0.0; n * max_rhs],
-            failed: false,
         })
     }
 
@@ -655,14 +653,13 @@ impl<const B: usize> BlockSystem<B> {
             return Ok(());
         }
         if let Some(single) = &mut self.single {
-            if !single.failed {
-                if single.factor(&self.col_ptr, &self.row_idx, &self.h, &self.symbolic) {
-                    self.in_single = true;
-                    return Ok(());
-                }
-                // Not positive definite in single precision: double from now on.
-                single.failed = true;
+            if single.factor(&self.col_ptr, &self.row_idx, &self.h, &self.symbolic) {
+                self.in_single = true;
+                return Ok(());
             }
+            // Not positive definite in single precision: double from now on (and the
+            // single-precision buffers freed before the double factor is allocated).
+            self.single = None;
         }
         self.factor_double()
     }
@@ -701,9 +698,7 @@ impl<const B: usize> BlockSystem<B> {
             if self.refine(ncols) {
                 return;
             }
-            if let Some(single) = &mut self.single {
-                single.failed = true;
-            }
+            self.single = None;
             self.x[..n * ncols].copy_from_slice(&self.refine_b[..n * ncols]);
             if self.factor_double().is_err() {
                 // The refinement already failed on this matrix, and so does the double
@@ -721,8 +716,8 @@ impl<const B: usize> BlockSystem<B> {
         );
     }
 
-    /// Iterative refinement with the single-precision factor; false if it does not reach
-    /// a residual of `REFINE_TOLERANCE`·‖b‖ within `REFINE_STEPS` steps.
+    /// Iterative refinement with the single-precision factor (`REFINE_TOLERANCE`,
+    /// `REFINE_STEPS`); false if it does not converge.
     fn refine(&mut self, ncols: usize) -> bool {
         let n = self.dim();
         let Some(single) = &mut self.single else {
@@ -735,6 +730,15 @@ impl<const B: usize> BlockSystem<B> {
         );
         b.copy_from_slice(x);
         single.solve(&self.symbolic, x, ncols);
+        // ‖A‖_F of the symmetric matrix from its lower triangle.
+        let mut a_frob2 = 0.0;
+        for c in 0..n {
+            for k in self.col_ptr[c]..self.col_ptr[c + 1] {
+                let v = self.h[k] * self.h[k];
+                a_frob2 += if self.row_idx[k] == c { v } else { 2.0 * v };
+            }
+        }
+        let floor = (n as f64).sqrt() * f64::EPSILON * a_frob2.sqrt();
         for col in 0..ncols {
             let (bc, rc, xc) = (
                 &b[col * n..(col + 1) * n],
@@ -743,16 +747,19 @@ impl<const B: usize> BlockSystem<B> {
             );
             let bnorm = bc.iter().map(|v| v * v).sum::<f64>().sqrt();
             let mut converged = false;
-            for _ in 0..REFINE_STEPS {
+            let mut previous = f64::INFINITY;
+            for _ in 0..=REFINE_STEPS {
                 symmetric_residual(&self.col_ptr, &self.row_idx, &self.h, bc, xc, rc);
                 let rnorm = rc.iter().map(|v| v * v).sum::<f64>().sqrt();
-                if !rnorm.is_finite() {
+                let xnorm = xc.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if !(rnorm.is_finite() && xnorm.is_finite()) || rnorm > 0.5 * previous {
                     return false;
                 }
-                if rnorm <= REFINE_TOLERANCE * bnorm {
+                if rnorm <= (REFINE_TOLERANCE * bnorm).max(floor * xnorm) {
                     converged = true;
                     break;
                 }
+                previous = rnorm;
                 single.solve(&self.symbolic, rc, 1);
                 for (xi, ri) in xc.iter_mut().zip(rc.iter()) {
                     *xi += ri;
@@ -981,7 +988,7 @@ mod tests {
         s.factor(|_| 0.0).unwrap();
         let mut x = vec![[0.0; 3]; 60];
         s.solve(1, &mut [&mut x]);
-        assert!(!s.in_single && s.single.as_ref().is_some_and(|f| f.failed));
+        assert!(!s.in_single && s.single.is_none());
         assert!(
             residual(&dense, &x) < 1e-9,
             "residual {}",
