@@ -9,6 +9,7 @@
 #   bench/run_scale_bench.sh --update-docs           # also rewrite the Scale results block
 #                                                    # of bench/README.md and BENCHMARKS.md
 #   bench/run_scale_bench.sh -- --rotation-sigma 0.05   # anything after -- goes to the example
+#   bench/run_scale_bench.sh --render-only [--update-docs]  # redo the tables from the last logs
 #
 # Sets up what it needs: GNU time (apt-get install time, as root, if /usr/bin/time is
 # missing) and the example (cargo build --release -p posekit-pgo --example scale).
@@ -25,6 +26,7 @@ KIND=sphere
 SEED=1
 TIMEOUT=0
 UPDATE_DOCS=0
+RENDER_ONLY=0
 EXTRA=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -33,6 +35,7 @@ while [ $# -gt 0 ]; do
     --seed) SEED="$2"; shift 2 ;;
     --timeout) TIMEOUT="$2"; shift 2 ;;
     --update-docs) UPDATE_DOCS=1; shift ;;
+    --render-only) RENDER_ONLY=1; shift ;;
     --) shift; EXTRA=("$@"); break ;;
     -h|--help) sed -n '2,19p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "unknown argument $1 (see --help)" >&2; exit 2 ;;
@@ -41,6 +44,12 @@ done
 
 log() { printf '[scale] %s\n' "$*" >&2; }
 
+WORK="$HERE/.work/scale"
+if [ "$RENDER_ONLY" = 1 ]; then
+  # The sizes, start time and load averages of the last run (its logs are in $WORK).
+  # shellcheck disable=SC1091
+  . "$WORK/meta"
+else
 # 1. GNU time (for the maximum resident set size).
 if [ ! -x /usr/bin/time ]; then
   if [ "$(id -u)" -ne 0 ]; then
@@ -60,7 +69,6 @@ TARGET_DIR="$(cargo metadata --format-version 1 --no-deps --manifest-path "$ROOT
 BIN="$TARGET_DIR/release/examples/scale"
 
 # 3. Run each size.
-WORK="$HERE/.work/scale"
 mkdir -p "$WORK" "$HERE/results"
 START="$(date -u '+%Y-%m-%d %H:%M UTC')"
 LOAD_START="$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo n/a)"
@@ -82,6 +90,9 @@ for n in $SIZES; do
   [ "$status" = 0 ] || log "$n poses: exit status $status (see $WORK/$n.log, $WORK/$n.time)"
 done
 LOAD_END="$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo n/a)"
+printf 'SIZES=%q\nKIND=%q\nSEED=%q\nSTART=%q\nLOAD_START=%q\nLOAD_END=%q\nEXTRA=(%s)\n' \
+  "$SIZES" "$KIND" "$SEED" "$START" "$LOAD_START" "$LOAD_END" "$(printf '%q ' "${EXTRA[@]}")" >"$WORK/meta"
+fi
 
 # 4. The tables.
 export SIZES KIND SEED WORK START LOAD_START LOAD_END UPDATE_DOCS HERE ROOT
@@ -155,22 +166,33 @@ out.append(f"Measured {os.environ['START']} with `{cmd}` "
 out.append("")
 out.append(f"Graph: `synthetic::generate_3d`, {kind} trajectory, seed {seed}, {noise}, "
            "odometry initial values (unused: the default pipeline initialises by the chordal relaxation). "
-           "Solver: `Options::default()` (chordal init → chordal objective, tol 1e-3 → full ½χ², tol 1e-8; LM). "
+           "Solver: `Options::default()` (chordal init → chordal objective, tol 1e-3 → full ½χ², tol 1e-8; LM; "
+           "linear solves by sparse Cholesky while the factor fits the 3 GiB budget, else PCG with a subgraph preconditioner — "
+           "*linear solves* says which ran, the stage cells the CG iterations). "
            "Times in seconds; *solver* = `Solution::timings.total` (setup + init + stages + final evaluation), "
            "*process* = wall time of the whole process (also generation, the ground-truth evaluation, printing); "
            "peak RSS = GNU time's maximum resident set size.")
 out.append("")
-out.append("| poses | edges | generation | setup | init | chordal stage (it) | full stage (it) | solver | process | iterations | peak RSS | final ½χ² | ½χ² at ground truth | final / truth |")
-out.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+out.append("| poses | edges | linear solves | generation | setup | init | chordal stage (it) | full stage (it) | solver | process | iterations | peak RSS | final ½χ² | ½χ² at ground truth | final / truth |")
+out.append("|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+def solver_of(n):
+    # the example's "linear solver: Direct (budget 3072 MiB), CG iterations …" line
+    text = open(os.path.join(work, f"{n}.log"), errors="replace").read()
+    m = re.search(r"^linear solver: (\w+)", text, re.M)
+    return {"Direct": "direct (Cholesky)", "Iterative": "iterative (PCG)"}.get(m.group(1), m.group(1)) if m else "n/a"
+
 for r in rows:
     res = r["result"]
     if res:
         st = {s["objective"]: s for s in res["stages"]}
         def stage(name):
             s = st.get(name)
-            return "–" if s is None else f"{f3(s['time_s'])} ({s['iterations']})"
+            if s is None:
+                return "–"
+            cg = s.get("cg_iterations") or 0
+            return f"{f3(s['time_s'])} ({s['iterations']}{f'; {cg} CG' if cg else ''})"
         out.append(
-            f"| {res['poses']:,} | {res['edges']:,} | {f3(res['generation_s'])} | {f3(res['setup_s'])} | "
+            f"| {res['poses']:,} | {res['edges']:,} | {solver_of(r['poses'])} | {f3(res['generation_s'])} | {f3(res['setup_s'])} | "
             f"{f3(res['init_s'])} | {stage('chordal')} | {stage('full')} | {f3(res['solver_total_s'])} | "
             f"{f3(r['process_wall_s'])} | {res['iterations']} | {gib(r['max_rss_bytes'])} | "
             f"{res['final_cost']:.6f} | {res['truth_cost']:.6f} | {res['final_cost'] / res['truth_cost']:.6f} |")
@@ -180,7 +202,7 @@ for r in rows:
                 f"after {len(done)} iteration{'' if len(done) == 1 else 's'}, "
                 f"last at t = {done[-1]['elapsed_s']:.1f} s" if done else f"stopped (exit status {r['status']}) before the first iteration")
         out.append(
-            f"| {r['poses']:,} | {format(r['edges'], ',') if r['edges'] is not None else 'n/a'} | {f3(r['generation_s'])} | "
+            f"| {r['poses']:,} | {format(r['edges'], ',') if r['edges'] is not None else 'n/a'} | {solver_of(r['poses'])} | {f3(r['generation_s'])} | "
             f"{what} | | | | | {f3(r['process_wall_s'])} | | {gib(r['max_rss_bytes'])} | | | |")
 out.append("")
 out.append("Per iteration (elapsed time since `optimize` started, from the example's `--verbose` lines):")
@@ -189,7 +211,7 @@ out.append("| poses | iterations (stage objective it: cost @ elapsed s) |")
 out.append("|---:|---|")
 for r in rows:
     text = open(os.path.join(work, f"{r['poses']}.log"), errors="replace").read()
-    its = re.findall(r"stage (\d)\s+(\w+) it\s+(\d+)\s+cost (\S+).*(accepted|rejected)\s+t = ([\d.]+) s", text)
+    its = re.findall(r"stage (\d)\s+(\w+) it\s+(\d+)\s+cost (\S+).*(accepted|rejected)\s+(?:CG\s+\d+\s+)?t = ([\d.]+) s", text)
     cells = "; ".join(f"{o} {i}: {float(c):.6e}{'' if a == 'accepted' else ' (rejected)'} @ {float(t):.1f}"
                       for s, o, i, c, a, t in its)
     out.append(f"| {r['poses']:,} | {cells or 'n/a'} |")
