@@ -409,7 +409,18 @@ impl Rotation {
             )));
         }
         let unit = if degrees { DEG } else { 1.0 };
-        Self::build(py, &shape[..shape.len() - 1], data(&a), k, move |x, o| {
+        let batch = &shape[..shape.len() - 1];
+        if k == 3 {
+            let mut out = new_array(py, &with_tail(batch, &[4]));
+            let count = batch.iter().product();
+            let kernel = Kernel::detect();
+            map_chunks(py, data(&a), 3, data_mut(&mut out), 4, |x, o, base| {
+                batch::euler_to_quat(kernel, s, unit, x, o).map_err(|(i, e)| (base + i, e))
+            })
+            .map_err(|(i, e)| value_error(e, i, count))?;
+            return Ok(Self::wrap(out));
+        }
+        Self::build(py, batch, data(&a), k, move |x, o| {
             let mut e = [0.0; 3];
             for (e, x) in e.iter_mut().zip(x) {
                 *e = x * unit;

@@ -170,6 +170,21 @@ def test_euler_all_sequences(rng, seq):
     assert_close(p.as_euler(seq, degrees=True), np.rad2deg(a), rtol=1e-15)
 
 
+@pytest.mark.parametrize("seq", ["xyz", "ZYX", "zxz", "YXY"])
+def test_from_euler_batch_kernel(rng, seq):
+    # Over the rayon threshold (the batch kernel in parallel chunks), large angles, degrees.
+    angles = rng.uniform(-1, 1, size=(20000, 3)) * 10.0 ** rng.integers(-8, 4, size=(20000, 1))
+    assert_same_rotation(P.from_euler(seq, angles).as_quat(), S.from_euler(seq, angles).as_quat(),
+                         rtol=2e-15)
+    deg = angles * 180
+    assert_same_rotation(P.from_euler(seq, deg, degrees=True).as_quat(),
+                         S.from_euler(seq, deg, degrees=True).as_quat(), rtol=2e-15)
+    angles[15000, 1] = np.nan
+    angles[17000, 2] = np.inf
+    with pytest.raises(ValueError, match=r"non-finite.*\(at index 15000\)"):
+        P.from_euler(seq, angles)
+
+
 @pytest.mark.parametrize("shape", SHAPES)
 def test_euler_shapes(rng, shape):
     angles = rng.uniform(-1, 1, size=shape + (3,))

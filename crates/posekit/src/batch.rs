@@ -11,6 +11,9 @@
 //! - the error-free products behind the double-double steps use a fused multiply–add
 //!   (2 flops instead of Dekker's 17) when [`Kernel::Avx2Fma`] is chosen, which
 //!   [`Kernel::detect`] does at run time on x86-64 CPUs that have it;
+//! - Euler angles → quaternion ([`euler_to_quat`]) takes libm's sine and cosine of each
+//!   half angle and composes the eight triple products of the expanded product as pairs,
+//!   normalised by a first-order factor that is exact to ~2⁻¹⁰⁶;
 //! - an item outside the fast path's domain (tiny vector parts, a matrix that needs
 //!   projecting or is invalid) is handed to the scalar conversion, so results and errors
 //!   are those of the scalar API there.
@@ -985,6 +988,179 @@ fn pick(case: (bool, bool, bool), w: P2, x: P2, y: P2, z: P2) -> P2 {
 }
 
 // =============================================================================================
+// Euler angles → quaternion
+// =============================================================================================
+
+dispatch! {
+    /// [`Quat::from_euler`] of every triple of `angles` in `seq`, each angle times `unit`
+    /// first (1 for radians, π/180 rounded for degrees, as `Quat::from_euler(seq,
+    /// [a·unit, b·unit, c·unit])`), into `out` (4 per item, `[x, y, z, w]`, the sign the
+    /// product of the three elementary quaternions gives, as the scalar conversion).
+    ///
+    /// The three half-angle sines and cosines are libm's; the eight triple products of the
+    /// expanded product are carried as pairs (two error-free products each) and summed
+    /// exactly in twos; the normalisation is the exact first-order factor
+    /// 1 − (η₁ + η₂ + η₃)/2 with ηₙ = sₙ² + cₙ² − 1 formed without cancellation error
+    /// (|q|² is the product of the three norms); each component is rounded once (≤ 2 ulp of
+    /// the largest component, tests/accuracy.rs). Any angle (or angle·unit) that is NaN or
+    /// infinite is handed to the scalar conversion, which reports it.
+    ///
+    /// # Errors
+    /// The first failing item's index and [`Quat::from_euler`]'s error
+    /// ([`Error::NonFinite`]); items before it are written, the rest of `out` is
+    /// unspecified.
+    ///
+    /// ```
+    /// use posekit::batch::{euler_to_quat, Kernel};
+    /// use posekit::{EulerSeq, Quat};
+    /// let seq = EulerSeq::new("xyz")?;
+    /// let mut out = [0.0; 8];
+    /// euler_to_quat(Kernel::detect(), seq, 1.0, &[0.1, 0.2, 0.3, 0.0, 0.0, 0.0], &mut out)
+    ///     .unwrap();
+    /// let q = Quat::from_euler(seq, [0.1, 0.2, 0.3])?;
+    /// assert!(Quat::from_xyzw(out[0], out[1], out[2], out[3])?.approx_eq(q, 3e-16));
+    /// assert_eq!(out[4..], [0.0, 0.0, 0.0, 1.0]);
+    ///
+    /// // degrees, and the error of a non-finite angle
+    /// euler_to_quat(Kernel::detect(), seq, std::f64::consts::PI / 180.0,
+    ///     &[0.0, 0.0, 180.0], &mut out[..4]).unwrap();
+    /// assert!((out[2] - 1.0).abs() < 1e-16 && out[3].abs() < 1e-16);
+    /// let e = euler_to_quat(Kernel::detect(), seq, 1.0, &[0.0, f64::NAN, 0.0], &mut out[..4]);
+    /// assert_eq!(e.unwrap_err().0, 0);
+    /// # Ok::<(), posekit::Error>(())
+    /// ```
+    pub fn euler_to_quat(seq: EulerSeq, unit: f64, angles: &[f64], out: &mut [f64]) -> Result<(), (usize, Error)> = from_euler_impl;
+}
+
+/// How [`euler_to_quat`] assembles the product of the three elementary quaternions of
+/// `seq`, taken in the intrinsic order (extrinsic `"abc"` with (α, β, γ) is intrinsic
+/// `"cba"` with (γ, β, α)).
+#[derive(Clone, Copy)]
+struct EulerPlan {
+    /// The input angle of the first, second, third factor.
+    order: [usize; 3],
+    /// Per output component `[x, y, z, w]`: the two triple products (index 4·b₁ + 2·b₂ +
+    /// b₃, bit bₙ set for the sine of the n-th half angle, clear for its cosine) and their
+    /// signs.
+    terms: [(usize, f64, usize, f64); 4],
+}
+
+/// The expansion of e₁ ⊗ e₂ ⊗ e₃, eₙ = cₙ + sₙ·e_{aₙ}, with e_a e_a = −1 and e_a e_b = ε e_c:
+/// every one of the eight products of one sine or cosine per factor lands in exactly one
+/// component.
+fn euler_plan(seq: EulerSeq) -> EulerPlan {
+    let ax = seq.axes().map(usize::from);
+    let (a, order) = if seq.is_extrinsic() {
+        ([ax[2], ax[1], ax[0]], [2, 1, 0])
+    } else {
+        (ax, [0, 1, 2])
+    };
+    let eps = if (a[0] + 1) % 3 == a[1] { 1.0 } else { -1.0 };
+    let mut terms = [(0, 1.0, 0, 1.0); 4];
+    if a[0] == a[2] {
+        // Proper: k the axis not used; e_a e_b e_a = e_b.
+        let k = 3 - a[0] - a[1];
+        terms[3] = (0b000, 1.0, 0b101, -1.0);
+        terms[a[0]] = (0b100, 1.0, 0b001, 1.0);
+        terms[a[1]] = (0b010, 1.0, 0b111, 1.0);
+        terms[k] = (0b110, eps, 0b011, -eps);
+    } else {
+        // Tait–Bryan: e_a e_b e_c = −ε.
+        terms[3] = (0b000, 1.0, 0b111, -eps);
+        terms[a[0]] = (0b100, 1.0, 0b011, eps);
+        terms[a[1]] = (0b010, 1.0, 0b101, -eps);
+        terms[a[2]] = (0b001, 1.0, 0b110, eps);
+    }
+    EulerPlan { order, terms }
+}
+
+#[inline(always)]
+fn from_euler_impl<S: Arith>(
+    seq: EulerSeq,
+    unit: f64,
+    angles: &[f64],
+    out: &mut [f64],
+) -> Result<(), (usize, Error)> {
+    let plan = euler_plan(seq);
+    let mut error: Option<(usize, Error)> = None;
+    run_blocks::<3, 4, LANES>(
+        angles,
+        out,
+        [0.0; 3],
+        #[inline(always)]
+        |x, o, _| {
+            let mut slow = [false; LANES];
+            // [factor][cos, sin][lane] of the half angles (libm, one lane at a time).
+            let mut cs = [[[0.0; LANES]; 2]; 3];
+            for l in 0..LANES {
+                for f in 0..3 {
+                    let a = x[plan.order[f]][l] * unit;
+                    let finite = a.is_finite();
+                    slow[l] |= !finite;
+                    let (s, c) = (if finite { a } else { 0.0 } * 0.5).sin_cos();
+                    cs[f][0][l] = c;
+                    cs[f][1][l] = s;
+                }
+            }
+            // φ = −(η₁ + η₂ + η₃)/2: with |c| ≥ |s| (swapped otherwise), c² = p + e and
+            // s² = ps + es exactly, p − 1 = d + de exactly, and d + ps is exact (Sterbenz:
+            // both near ½, opposite signs), so each η is exact to ~2⁻¹⁰⁶;
+            // 1/√(1 + η) = 1 − η/2 + O(η²) with |η| ≲ 2⁻⁵¹.
+            let mut phi = [0.0; LANES];
+            for f in &cs {
+                for l in 0..LANES {
+                    let (c, s) = (f[0][l], f[1][l]);
+                    let swap = s.abs() > c.abs();
+                    let (big, small) = if swap { (s, c) } else { (c, s) };
+                    let (p, e) = S::two_prod(big, big);
+                    let (ps, es) = S::two_prod(small, small);
+                    let (d, de) = fast_two_sum(-1.0, p);
+                    phi[l] -= 0.5 * ((d + ps) + ((de + e) + es));
+                }
+            }
+            // The eight triple products as pairs: t₁₂ = u·v exactly, then t₁₂·w exactly plus
+            // the low part times w.
+            let mut hi = [[0.0; LANES]; 8];
+            let mut lo = [[0.0; LANES]; 8];
+            for b1 in 0..2 {
+                for b2 in 0..2 {
+                    for l in 0..LANES {
+                        let (p, e) = S::two_prod(cs[0][b1][l], cs[1][b2][l]);
+                        for (b3, w) in cs[2].iter().enumerate() {
+                            let w = w[l];
+                            let (pp, pe) = S::two_prod(p, w);
+                            let t = 4 * b1 + 2 * b2 + b3;
+                            hi[t][l] = pp;
+                            lo[t][l] = S::madd(e, w, pe);
+                        }
+                    }
+                }
+            }
+            // Each component: the two products summed exactly, scaled by 1 + φ, rounded once.
+            for (c, &(ia, sa, ib, sb)) in plan.terms.iter().enumerate() {
+                for l in 0..LANES {
+                    let (h, e) = two_sum(sa * hi[ia][l], sb * hi[ib][l]);
+                    let t = e + (sa * lo[ia][l] + sb * lo[ib][l]);
+                    o[c][l] = h + S::madd(h, phi[l], t);
+                }
+            }
+            slow
+        },
+        #[inline(always)]
+        |i, x, o| {
+            if error.is_some() {
+                return;
+            }
+            match Quat::from_euler(seq, [x[0] * unit, x[1] * unit, x[2] * unit]) {
+                Ok(q) => o.copy_from_slice(&q.to_array()),
+                Err(e) => error = Some((i, e)),
+            }
+        },
+    );
+    error.map_or(Ok(()), Err)
+}
+
+// =============================================================================================
 // Slerp
 // =============================================================================================
 
@@ -1166,6 +1342,105 @@ mod tests {
         }
         println!("atan2 from an inexact reciprocal vs libm: max {worst:.3} ulp");
         assert!(worst <= 1.0, "{worst}");
+    }
+
+    /// Every sequence, unit and kernel against [`Quat::from_euler`] of the scaled angles
+    /// (≤ 2 ulp of the largest component; the scalar is itself within ≤ 1.2 ulp of mpmath,
+    /// tests/accuracy.rs), over magnitudes from 1e-300 to 1e300, in blocks and tails; and
+    /// the first non-finite item's index and error.
+    #[test]
+    fn euler_to_quat_matches_the_scalar_conversion() {
+        let mut s = 0x2545_F491_4F6C_DD1D_u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut angles = Vec::new();
+        for k in 0..3000 {
+            let scale = match k % 5 {
+                0 => 10f64.powi((next() * 600.0) as i32 - 300),
+                1 => 1e-8,
+                _ => 4.0,
+            };
+            angles.push((next() * 2.0 - 1.0) * scale);
+        }
+        angles.extend([
+            0.0,
+            -0.0,
+            PI,
+            -PI,
+            2.0 * PI,
+            1e300,
+            -1.7e308,
+            5e-324,
+            90.0,
+            180.0,
+        ]);
+        angles.extend([720.0, -540.0]);
+        let n = angles.len() / 3;
+        let mut worst = 0.0_f64;
+        for seq in EulerSeq::ALL {
+            for unit in [1.0, PI / 180.0] {
+                for kernel in [Kernel::Portable, Kernel::Avx2Fma, Kernel::Avx512] {
+                    if !kernel.is_available() {
+                        continue;
+                    }
+                    // The whole batch, and a tail of 3 items (a partial block).
+                    for len in [n, 3] {
+                        let mut out = vec![0.0; 4 * len];
+                        euler_to_quat(kernel, seq, unit, &angles[..3 * len], &mut out).unwrap();
+                        for (a, o) in angles.chunks_exact(3).zip(out.chunks_exact(4)) {
+                            let want =
+                                Quat::from_euler(seq, [a[0] * unit, a[1] * unit, a[2] * unit])
+                                    .unwrap()
+                                    .to_array();
+                            let m = want.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+                            for (o, w) in o.iter().zip(want) {
+                                worst = worst.max(ulps(*o, w) * ulps_scale(w, m));
+                            }
+                        }
+                    }
+                    let mut bad = angles[..30].to_vec();
+                    bad[13] = f64::INFINITY;
+                    bad[22] = f64::NAN;
+                    let mut out = vec![0.0; 40];
+                    let (i, e) = euler_to_quat(kernel, seq, unit, &bad, &mut out).unwrap_err();
+                    assert_eq!(
+                        (i, e),
+                        (
+                            4,
+                            Error::NonFinite {
+                                what: "Euler angles"
+                            }
+                        )
+                    );
+                    assert_eq!(out[..16], {
+                        let mut w = [0.0; 16];
+                        euler_to_quat(kernel, seq, unit, &bad[..12], &mut w).unwrap();
+                        w
+                    });
+                }
+            }
+        }
+        // The overflow of a finite angle times the unit is the scalar's error too.
+        let e = euler_to_quat(
+            Kernel::detect(),
+            EulerSeq::ALL[0],
+            2.0,
+            &[1.0, 1e308, 0.0],
+            &mut [0.0; 4],
+        );
+        assert_eq!(e.unwrap_err().0, 0);
+        println!("euler_to_quat vs the scalar conversion: max {worst:.3e} ulp of the largest");
+        assert!(worst <= 2.0, "{worst}");
+    }
+
+    /// The factor turning an error in ulps of `w` into ulps of `m` (the largest component).
+    fn ulps_scale(w: f64, m: f64) -> f64 {
+        let u = |x: f64| f64::from_bits(x.abs().to_bits() + 1) - x.abs();
+        u(w) / u(m)
     }
 
     /// The gimbal flag (skipped square root, shared or separate reciprocals) is the scalar

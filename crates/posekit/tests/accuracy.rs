@@ -321,6 +321,24 @@ fn measure_batch(rec: &Record, q: Quat, kernel: Kernel, table: &mut Table) {
         None,
     );
 
+    if rec.input == "euler" {
+        let seq = EulerSeq::new(&rec.seq).expect("fixture sequence");
+        let mut out = [0.0; 4];
+        batch::euler_to_quat(kernel, seq, 1.0, &rec.values, &mut out).expect("finite angles");
+        table.add(conv("quat"), &rec.class, quat_error(&out, &r.quat), None);
+        // In degrees, where degree values exist that the conversion's f64(π/180) product
+        // maps onto the fixture's radians exactly (so that the reference is theirs).
+        if let Some(d) = degrees_of(&rec.values) {
+            batch::euler_to_quat(kernel, seq, DEG, &d, &mut out).expect("finite angles");
+            table.add(
+                format!("{} [batch {kernel:?}, degrees]→quat", rec.input),
+                &rec.class,
+                quat_error(&out, &r.quat),
+                None,
+            );
+        }
+    }
+
     if rec.input == "matrix" {
         let mut m = [0.0; 4];
         batch::matrix_to_quat(kernel, true, f64::INFINITY, &rec.values, &mut m)
@@ -337,6 +355,21 @@ fn measure_batch(rec: &Record, q: Quat, kernel: Kernel, table: &mut Table) {
             );
         }
     }
+}
+
+/// f64(π/180), the factor the conversions apply to degrees.
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// Degree values `d` with `d · DEG == a` exactly for every radian angle `a`, if there are.
+fn degrees_of(rad: &[f64]) -> Option<Vec<f64>> {
+    rad.iter()
+        .map(|&a| {
+            let d0 = a / DEG;
+            (-4_i64..=4)
+                .map(|k| f64::from_bits((d0.to_bits() as i64 + k) as u64))
+                .find(|d| d * DEG == a)
+        })
+        .collect()
 }
 
 fn check_euler_ranges(seq: EulerSeq, a: [f64; 3], rec: &Record) {
@@ -412,4 +445,53 @@ fn every_conversion_matches_mpmath_to_a_few_ulp() {
         "accuracy bounds violated:\n{}",
         failures.join("\n")
     );
+}
+
+/// Euler angles → quaternion at large angles (to 1.7e308) and in degrees
+/// (tests/fixtures/euler_batch.jsonl, mpmath): the scalar conversion (angles times the unit
+/// first, as the Python bindings do) and the batch kernels, ≤ 2 ulp of the largest component.
+#[test]
+fn euler_to_quat_matches_mpmath_at_large_angles_and_in_degrees() {
+    #[derive(Deserialize)]
+    struct Case {
+        seq: String,
+        unit: String,
+        #[serde(rename = "in")]
+        values: [f64; 3],
+        #[serde(rename = "ref")]
+        reference: Vec<Ref>,
+    }
+    let mut worst: BTreeMap<String, f64> = BTreeMap::new();
+    let mut n = 0;
+    for line in include_str!("fixtures/euler_batch.jsonl").lines() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let c: Case = serde_json::from_str(line).expect("fixture line parses");
+        let seq = EulerSeq::new(&c.seq).expect("fixture sequence");
+        let unit = if c.unit == "deg" { DEG } else { 1.0 };
+        let mut add = |name: String, q: &[f64]| {
+            let e = quat_error(q, &c.reference);
+            let w = worst.entry(name).or_insert(0.0);
+            *w = w.max(e);
+        };
+        let q = Quat::from_euler(seq, c.values.map(|a| a * unit)).expect("finite");
+        add(format!("scalar, {}", c.unit), &q.to_array());
+        for kernel in [Kernel::Portable, Kernel::Avx2Fma, Kernel::Avx512] {
+            if kernel.is_available() {
+                let mut out = [0.0; 4];
+                batch::euler_to_quat(kernel, seq, unit, &c.values, &mut out).expect("finite");
+                add(format!("batch {kernel:?}, {}", c.unit), &out);
+            }
+        }
+        n += 1;
+    }
+    assert!(n >= 1000, "fixtures are missing: only {n} records");
+    println!("\n| Euler → quat (large angles, degrees) | max ulp |\n|---|---:|");
+    for (name, w) in &worst {
+        println!("| {name} | {w:.2} |");
+    }
+    for (name, w) in &worst {
+        assert!(*w <= 2.0, "{name}: {w} ulp exceeds 2");
+    }
 }
