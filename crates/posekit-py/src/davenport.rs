@@ -35,7 +35,7 @@ pub(crate) fn parse_axes(
     let k = if shape.len() == 1 { 1 } else { shape[0] };
     if shape.len() > 2 {
         return Err(PyValueError::new_err(
-            "posekit supports one set of axes for all rotations: `axes` must be (3,) or (k, 3)",
+            "Expected `axes` to be (3,) or (k, 3): one set of axes for all rotations.",
         ));
     }
     if exactly_three && k != 3 {
@@ -44,12 +44,36 @@ pub(crate) fn parse_axes(
             crate::convert::fmt_shape(&shape)
         )));
     }
+    axes_from(data(a), k)
+}
+
+/// Per-rotation axes `(..., k, 3)` (SciPy 1.17's `from_davenport`): the batch shape, `k`,
+/// and every set normalised and checked, back to back (`3k` values per set).
+pub(crate) fn parse_axes_batch(
+    a: &Bound<'_, PyArrayDyn<f64>>,
+) -> PyResult<(Vec<usize>, usize, Vec<f64>)> {
+    let shape = shape_of(a);
+    if shape.last() != Some(&3) {
+        return Err(PyValueError::new_err("Axes must be vectors of length 3."));
+    }
+    let k = shape[shape.len() - 2];
+    let mut flat = Vec::with_capacity(data(a).len());
+    for set in data(a).chunks_exact(3 * k.max(1)) {
+        for v in axes_from(set, k)? {
+            flat.extend_from_slice(&[v.x, v.y, v.z]);
+        }
+    }
+    Ok((shape[..shape.len() - 2].to_vec(), k, flat))
+}
+
+/// `k` axes from `3k` values: normalised, consecutive ones orthogonal.
+fn axes_from(values: &[f64], k: usize) -> PyResult<Vec<Vector3>> {
     if !(1..=3).contains(&k) {
         return Err(PyValueError::new_err(format!(
             "Expected up to 3 axes, got {k}"
         )));
     }
-    let axes: Vec<Vector3> = data(a)
+    let axes: Vec<Vector3> = values
         .chunks_exact(3)
         .map(|x| Vector3::new(x[0], x[1], x[2]).normalized())
         .collect::<Result<_, Error>>()

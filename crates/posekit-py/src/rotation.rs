@@ -3,7 +3,7 @@
 use crate::convert::{
     broadcast_items, broadcast_shapes, data, data_mut, f64_array, f64_scalar, fmt_shape, gather,
     map_broadcast, map_chunks, map_infallible, map_items, new_array, num_or_shape, plain_error,
-    scatter, select, shape_of, type_error, value_error, with_tail, Groups,
+    scatter, select, shape_of, try_map_broadcast, type_error, value_error, with_tail, Groups,
 };
 use crate::davenport;
 use numpy::{PyArray1, PyArrayDyn, PyUntypedArrayMethods};
@@ -148,6 +148,55 @@ impl Rotation {
     /// The quaternions as posekit values.
     pub(crate) fn to_quats(&self, py: Python<'_>) -> Vec<Quat> {
         self.quats(py).chunks_exact(4).map(quat).collect()
+    }
+
+    /// `from_davenport` with per-rotation axes `(..., k, 3)`, broadcast against the angles
+    /// `(..., k)` (SciPy 1.17).
+    fn from_davenport_batch(
+        py: Python<'_>,
+        axes: &Bound<'_, PyArrayDyn<f64>>,
+        extrinsic: bool,
+        angles: &Bound<'_, PyArrayDyn<f64>>,
+        degrees: bool,
+    ) -> PyResult<Self> {
+        let (axes_batch, k, sets) = davenport::parse_axes_batch(axes)?;
+        let mut ashape = shape_of(angles);
+        if ashape.is_empty() {
+            ashape.push(1);
+        }
+        let mismatch = || {
+            PyValueError::new_err(format!(
+                "Expected `angles` to match number of axes, got {} angles and {} axes.",
+                fmt_shape(&shape_of(angles)),
+                fmt_shape(&shape_of(axes))
+            ))
+        };
+        if ashape[ashape.len() - 1] != k {
+            return Err(mismatch());
+        }
+        let angle_batch = &ashape[..ashape.len() - 1];
+        let batch = broadcast_shapes(&axes_batch, angle_batch).ok_or_else(mismatch)?;
+        let count: usize = batch.iter().product();
+        let mut out = new_array(py, &with_tail(&batch, &[4]));
+        let unit = if degrees { DEG } else { 1.0 };
+        try_map_broadcast(
+            py,
+            (&sets, &axes_batch, 3 * k),
+            (data(angles), angle_batch, k),
+            data_mut(&mut out),
+            &batch,
+            4,
+            |set, x, o| {
+                let axes: Vec<Vector3> = set
+                    .chunks_exact(3)
+                    .map(|v| Vector3::new(v[0], v[1], v[2]))
+                    .collect();
+                put_quat(davenport::to_quat(&axes, extrinsic, x, unit)?, o);
+                Ok(())
+            },
+        )
+        .map_err(|(i, e)| value_error(e, i, count))?;
+        Ok(Self::wrap(out))
     }
 
     /// A rotation of batch shape `batch` with every quaternion computed by `f(input item,
@@ -442,7 +491,11 @@ impl Rotation {
         degrees: bool,
     ) -> PyResult<Self> {
         let extrinsic = davenport::parse_order(order)?;
-        let axes = davenport::parse_axes(&f64_array(axes)?, false)?;
+        let axes = f64_array(axes)?;
+        if axes.ndim() > 2 {
+            return Self::from_davenport_batch(py, &axes, extrinsic, &f64_array(angles)?, degrees);
+        }
+        let axes = davenport::parse_axes(&axes, false)?;
         let a = f64_array(angles)?;
         let mut shape = shape_of(&a);
         if shape.is_empty() {

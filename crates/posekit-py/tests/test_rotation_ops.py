@@ -241,6 +241,31 @@ def test_davenport(rng, order):
     assert P.from_davenport(ax[0], order, 0.5).single
 
 
+@pytest.mark.parametrize("order", ["e", "intrinsic"])
+def test_davenport_per_rotation_axes(rng, order):
+    # SciPy 1.17: axes (..., k, 3), one set per rotation, broadcast against angles (..., k)
+    sets = S.random(6, rng=7).as_matrix()  # six sets of three orthonormal axes
+    for k in (1, 2, 3):
+        axes = sets[:, :k]
+        for angles in (rng.uniform(-1, 1, size=(6, k)), rng.uniform(-1, 1, size=k),
+                       rng.uniform(-1, 1, size=(4, 6, k)), rng.uniform(-1, 1, size=(1, k))):
+            pk, sp = P.from_davenport(axes, order, angles), S.from_davenport(axes, order, angles)
+            assert pk.as_quat().shape == sp.as_quat().shape
+            assert_same_rotation(pk.as_quat(), sp.as_quat(), rtol=2e-15)
+    assert_same_rotation(P.from_davenport(sets[:2].reshape(2, 1, 3, 3), order, [10, 20, 30],
+                                          degrees=True).as_quat(),
+                         S.from_davenport(sets[:2].reshape(2, 1, 3, 3), order, [10, 20, 30],
+                                          degrees=True).as_quat(), rtol=2e-15)
+    bad = sets.copy()
+    bad[3, 1] = bad[3, 0]
+    with pytest.raises(ValueError, match="orthogonal"):
+        P.from_davenport(bad, order, np.ones((6, 3)))
+    with pytest.raises(ValueError, match="match number of axes"):
+        P.from_davenport(sets, order, np.ones((3, 3)))
+    with pytest.raises(ValueError, match="match number of axes"):
+        P.from_davenport(sets, order, np.ones((6, 2)))
+
+
 def test_davenport_errors():
     with pytest.raises(ValueError, match="orthogonal"):
         P.from_davenport([[1, 0, 0], [1, 1, 0]], "e", [0.5, 0.1])

@@ -67,9 +67,9 @@ class Rotation:
     def from_davenport(
         axes: _ArrayLike, order: str, angles: _ArrayLike | float, degrees: bool = False
     ) -> Rotation:
-        """From angles about 1–3 axes ``(k, 3)`` (consecutive ones orthogonal), ``order``
-        ``"e"``/``"extrinsic"`` or ``"i"``/``"intrinsic"``. One set of axes for all
-        rotations (SciPy also accepts per-rotation axes)."""
+        """From angles ``(..., k)`` about 1–3 axes ``(k, 3)`` (consecutive ones orthogonal),
+        ``order`` ``"e"``/``"extrinsic"`` or ``"i"``/``"intrinsic"``; per-rotation axes
+        ``(..., k, 3)`` broadcast against the angles, as SciPy 1.17."""
     def as_quat(self, canonical: bool = False, *, scalar_first: bool = False) -> _Array:
         """Quaternions ``(..., 4)``; ``canonical`` picks the sign with w ≥ 0."""
     def as_matrix(self) -> _Array:
