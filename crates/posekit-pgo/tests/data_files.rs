@@ -5,8 +5,11 @@
 //! from ../../../shared/data/pgo (relative to this crate) and skipped, with a message, when
 //! that folder is absent.
 
+mod common;
+
+use common::{shared, shipped};
 use posekit_pgo::{AnyPoseGraph, G2oFile, GraphPose, PoseGraph, ReadOptions, Record};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// file, 3D?, poses n, edges m, odometry, loop closures, VERTEX lines
 type Row = (&'static str, bool, usize, usize, usize, usize, usize);
@@ -21,27 +24,6 @@ const TABLE: &[Row] = &[
     ("CSAIL.g2o", false, 1045, 1172, 1044, 128, 0),
     ("M3500.g2o", false, 3500, 5453, 3499, 1954, 3500),
 ];
-
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
-        .join(name)
-}
-
-fn shared(name: &str) -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/pgo")
-        .join(name);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "skipped {name}: {} not found (shared data absent)",
-            p.display()
-        );
-        None
-    }
-}
 
 /// Every file of the table that can be found: shipped copies first.
 fn files() -> Vec<(PathBuf, &'static Row)> {

@@ -5,30 +5,12 @@
 //! The benchmark files other than the shipped ones are read from ../../../shared/data/pgo and
 //! skipped when absent; those run in release builds only, as in `tests/solver.rs`.
 
+mod common;
+
+use common::{rel, shared, shipped};
 use posekit_pgo::{
     optimize, AnyPoseGraph, LinearSolver, Optimizable, Options, PoseGraph, PoseGraph3,
 };
-use std::path::{Path, PathBuf};
-
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
-        .join(name)
-}
-
-fn shared(name: &str) -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/pgo")
-        .join(name);
-    p.exists().then_some(p).or_else(|| {
-        eprintln!("skipped {name}: shared data absent");
-        None
-    })
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a / b - 1.0).abs()
-}
 
 /// ½χ² of GTSAM's LM from its chordal start (tests/data/oracle.json, SOURCES.md).
 const TARGETS: &[(&str, f64)] = &[

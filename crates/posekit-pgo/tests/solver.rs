@@ -7,6 +7,9 @@
 //! build, so those tests run in release builds only (`cargo test --release -p posekit-pgo`;
 //! in debug builds they are ignored).
 
+mod common;
+
+use common::{rel, shared, shipped};
 use posekit::Pose3;
 use posekit_pgo::synthetic::{generate_2d, generate_3d, SyntheticConfig, Trajectory};
 use posekit_pgo::{
@@ -15,35 +18,9 @@ use posekit_pgo::{
     PoseGraph3, RobustKernel, SolveError, Termination,
 };
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
-        .join(name)
-}
-
-fn shared(name: &str) -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/pgo")
-        .join(name);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "skipped {name}: {} not found (shared data absent)",
-            p.display()
-        );
-        None
-    }
-}
 
 fn oracle() -> Value {
     serde_json::from_str(&std::fs::read_to_string(shipped("oracle.json")).unwrap()).unwrap()
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a / b - 1.0).abs()
 }
 
 /// Every objective at the given poses against the oracle's record `r`.
