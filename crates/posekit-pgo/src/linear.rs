@@ -54,7 +54,8 @@ impl<const B: usize> LinearSystem<B> {
             LinearSolver::Auto => pattern.estimated_factor_bytes(B) <= budget,
         };
         if direct {
-            let sys = BlockSystem::<B>::new(pattern.clone(), max_rhs)?;
+            let mut sys = BlockSystem::<B>::new(pattern.clone(), max_rhs)?;
+            sys.set_refine_tolerance(tol.refine);
             // The estimate ignores supernode merging: check the real size once more.
             if config.solver == LinearSolver::Direct || sys.factor_bytes() as f64 <= budget {
                 return Ok(Self::Direct(Box::new(sys)));

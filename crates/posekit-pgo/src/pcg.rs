@@ -48,6 +48,9 @@ pub(crate) struct PcgTolerance {
     pub residual: f64,
     /// The iteration cap (the iterate reached is returned).
     pub max_iterations: usize,
+    /// The direct solver's single-precision refinement stops at `‖r‖ ≤ refine · ‖b‖`
+    /// (`sparse.rs`).
+    pub refine: f64,
 }
 
 impl PcgTolerance {
@@ -56,6 +59,9 @@ impl PcgTolerance {
         model: 1e-6,
         residual: 1e-10,
         max_iterations: 1000,
+        // An inexact Newton step as accurate as the iterative path's: LM's model decrease
+        // is then exact to ~1e-6, and the next linearisation corrects the rest.
+        refine: 1e-6,
     };
     /// Linear least squares solved once (the chordal initialisation): residual only. The
     /// rotation relaxation's minimiser shrinks fast away from the anchor (its entries fall by
@@ -66,6 +72,7 @@ impl PcgTolerance {
         model: 0.0,
         residual: 1e-13,
         max_iterations: 2000,
+        refine: 1e-10,
     };
 }
 
@@ -711,6 +718,7 @@ mod tests {
             model: 0.0,
             residual: 1e-12,
             max_iterations: 2000,
+            refine: 1e-10,
         };
         let mut pcg = PcgSystem::<3>::with_first_fraction(&pattern, 2, budget, tol, first).unwrap();
         direct.clear();

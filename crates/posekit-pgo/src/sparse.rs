@@ -22,7 +22,7 @@
 //! Mixed precision: a system whose factor has at least [`SINGLE_PRECISION_MIN_VALUES`]
 //! values (sphere2500, torus3D, parking-garage) is factorised in single precision — 0.6 of
 //! the time — and each solve is refined in double precision (x ← x + L⁻ᵀL⁻¹(b − Ax), one
-//! or two corrections to a residual of 1e-8‖b‖; LM's steps need no more). Where single
+//! or two corrections to a residual of 1e-10‖b‖, 1e-6‖b‖ for LM's steps). Where single
 //! precision fails (not positive definite, or a refinement that does not contract:
 //! condition numbers beyond ~1e7, as parking-garage's), the system switches to the
 //! double-precision factor for good.
@@ -260,10 +260,10 @@ fn zeroed_with_huge_pages<T: Copy + Default>(len: usize) -> Vec<T> {
 /// single precision it takes ~0.6 of the time (twice the SIMD lanes, half the memory
 /// traffic); below, per-supernode overheads dominate and double precision is kept.
 const SINGLE_PRECISION_MIN_VALUES: usize = 1 << 20;
-/// Refinement accepts x once ‖b − Ax‖ ≤ this · ‖b‖ (an LM step needs no more: the model
-/// decrease it implies is then exact to 1e-8) or ≤ √n·ε·‖A‖_F·‖x‖ (LAPACK dsposv's test:
-/// a double-precision factorisation would not do better) …
-const REFINE_TOLERANCE: f64 = 1e-8;
+/// Refinement accepts x once ‖b − Ax‖ ≤ this · ‖b‖ (the default: solves to near double
+/// precision; LM's steps ask for 1e-6, see `PcgTolerance`) or ≤ √n·ε·‖A‖_F·‖x‖ (LAPACK
+/// dsposv's test: a double-precision factorisation would not do better) …
+const REFINE_TOLERANCE: f64 = 1e-10;
 /// … and gives up after this many corrections, or as soon as one fails to halve the
 /// residual (each gains ~−log₁₀(cond·ε_f32) digits: no contraction means cond ≳ 1e7).
 const REFINE_STEPS: usize = 6;
@@ -406,6 +406,8 @@ pub(crate) struct BlockSystem<const B: usize> {
     single: Option<SingleFactor>,
     /// Whether the last factorisation is the single-precision one.
     in_single: bool,
+    /// The relative residual the refinement must reach (`REFINE_TOLERANCE` unless set).
+    refine_tolerance: f64,
     /// The right-hand side and the residual of the refinement.
     refine_b: Vec<f64>,
     refine_r: Vec<f64>,
@@ -540,6 +542,7 @@ impl<const B: usize> BlockSystem<B> {
             mem,
             single,
             in_single: false,
+            refine_tolerance: REFINE_TOLERANCE,
             refine_b: vec![0.0; refine],
             refine_r: vec![0.0; refine],
             rhs: vec![0.0; n * max_rhs.max(1)],
@@ -551,6 +554,12 @@ impl<const B: usize> BlockSystem<B> {
     /// The number of scalar unknowns.
     pub(crate) fn dim(&self) -> usize {
         self.pattern.nb * B
+    }
+
+    /// The relative residual `‖b − Ax‖ / ‖b‖` a solve through the single-precision factor
+    /// must reach (default `REFINE_TOLERANCE`).
+    pub(crate) fn set_refine_tolerance(&mut self, tolerance: f64) {
+        self.refine_tolerance = tolerance;
     }
 
     /// Zeroes `H` and the right-hand side.
@@ -716,7 +725,7 @@ impl<const B: usize> BlockSystem<B> {
         );
     }
 
-    /// Iterative refinement with the single-precision factor (`REFINE_TOLERANCE`,
+    /// Iterative refinement with the single-precision factor (`refine_tolerance`,
     /// `REFINE_STEPS`); false if it does not converge.
     fn refine(&mut self, ncols: usize) -> bool {
         let n = self.dim();
@@ -755,7 +764,7 @@ impl<const B: usize> BlockSystem<B> {
                 if !(rnorm.is_finite() && xnorm.is_finite()) || rnorm > 0.5 * previous {
                     return false;
                 }
-                if rnorm <= (REFINE_TOLERANCE * bnorm).max(floor * xnorm) {
+                if rnorm <= (self.refine_tolerance * bnorm).max(floor * xnorm) {
                     converged = true;
                     break;
                 }
