@@ -256,6 +256,32 @@ const PI_LO: f64 = 1.2246467991473532e-16;
 /// and the final sum with the quadrant's constant (at pair precision) round.
 #[inline(always)]
 fn atan2_pair<S: Arith>(y: f64, x: f64) -> P2 {
+    let a = atan2_arg(y, x);
+    let t = a.num / a.den;
+    let rem = atan2_residual::<S>(a, t);
+    // atan(t + δ) = atan t + δ/(1 + t²): δ = rem/den, so δ/(1 + t²) = rem/(den + num·t).
+    let corr = rem / (a.den + a.num * t);
+    atan2_sum::<S>(a, t, t * t, corr)
+}
+
+/// atan2(y, x) reduced to t = `num`/(`den` + `den_lo`) (|t| ≤ ½, or t ∈ [−⅓, 0] with π/4
+/// added when `reduce`) and the quadrant: the first step of [`atan2_pair`] and
+/// [`atan2_finish`], kept apart so that the reciprocals of several denominators can be
+/// formed together.
+#[derive(Clone, Copy)]
+struct Atan2Arg {
+    num: f64,
+    den: f64,
+    den_lo: f64,
+    reduce: bool,
+    swap: bool,
+    neg_x: bool,
+    neg_y: bool,
+}
+
+/// The reduction of atan2(y, x).
+#[inline(always)]
+fn atan2_arg(y: f64, x: f64) -> Atan2Arg {
     let (ay, ax) = (y.abs(), x.abs());
     let swap = ay > ax;
     let n = if swap { ax } else { ay };
@@ -269,69 +295,6 @@ fn atan2_pair<S: Arith>(y: f64, x: f64) -> P2 {
         // d = 0 only at y = x = 0, where n = 0 too: t = 0/1.
         (n, if d == 0.0 { 1.0 } else { d }, 0.0)
     };
-    let t = num / den;
-    // num − t·(den + den_lo), the residual of the rounded quotient, to first order exact.
-    let (p, e) = S::two_prod(t, den);
-    let rem = ((num - p) - e) - t * den_lo;
-    let s = t * t;
-    let mut poly = ATAN[12];
-    for c in ATAN[..12].iter().rev() {
-        poly = S::madd(poly, s, *c);
-    }
-    // atan(t + δ) = atan t + δ/(1 + t²): δ = rem/den, so δ/(1 + t²) = rem/(den + num·t).
-    let corr = rem / (den + num * t);
-    let tail = S::madd(t * s, poly, corr);
-    let (r_hi, r_lo) = fast_two_sum(t, tail);
-    // Reduced: r ∈ [−atan(1/3), 0] (t ≤ 0) around π/4.
-    let (r_hi, r_lo) = if reduce {
-        let (h, l) = fast_two_sum(FRAC_PI_4, r_hi);
-        fast_two_sum(h, l + (FRAC_PI_4_LO + r_lo))
-    } else {
-        (r_hi, r_lo)
-    };
-    // Quadrants: atan2 = K + σ·r with (K, σ) = (0, +), (π/2, −) if |y| > |x|, and for
-    // x < 0 (or −0) π minus that.
-    let neg_x = x.is_sign_negative();
-    let (k_hi, k_lo, sigma) = match (swap, neg_x) {
-        (false, false) => (0.0, 0.0, 1.0),
-        (true, false) => (FRAC_PI_2, FRAC_PI_2_LO, -1.0),
-        (true, true) => (FRAC_PI_2, FRAC_PI_2_LO, 1.0),
-        (false, true) => (PI, PI_LO, -1.0),
-    };
-    let (h, l) = two_sum(k_hi, sigma * r_hi);
-    let (h, l) = fast_two_sum(h, l + (k_lo + sigma * r_lo));
-    let sign = if y.is_sign_negative() { -1.0 } else { 1.0 };
-    (sign * h, sign * l)
-}
-
-/// atan2(y, x) reduced to t = `num`/(`den` + `den_lo`) (|t| ≤ ½, or t ∈ [−⅓, 0] with π/4
-/// added when `reduce`) and the quadrant: the first half of [`atan2_pair`], so that the
-/// reciprocals of several denominators can be formed together.
-#[derive(Clone, Copy)]
-struct Atan2Arg {
-    num: f64,
-    den: f64,
-    den_lo: f64,
-    reduce: bool,
-    swap: bool,
-    neg_x: bool,
-    neg_y: bool,
-}
-
-/// The reduction of atan2(y, x), as in [`atan2_pair`].
-#[inline(always)]
-fn atan2_arg(y: f64, x: f64) -> Atan2Arg {
-    let (ay, ax) = (y.abs(), x.abs());
-    let swap = ay > ax;
-    let n = if swap { ax } else { ay };
-    let d = if swap { ay } else { ax };
-    let reduce = n + n > d;
-    let (num, den, den_lo) = if reduce {
-        let (s, e) = two_sum(n, d);
-        (n - d, s, e)
-    } else {
-        (n, if d == 0.0 { 1.0 } else { d }, 0.0)
-    };
     Atan2Arg {
         num,
         den,
@@ -343,7 +306,7 @@ fn atan2_arg(y: f64, x: f64) -> Atan2Arg {
     }
 }
 
-/// The second half of [`atan2_pair`], with an approximate reciprocal `r` of `a.den`
+/// [`atan2_pair`] after [`atan2_arg`], with an approximate reciprocal `r` of `a.den`
 /// (relative error up to ~2⁻⁴⁸) in place of its two divisions.
 ///
 /// t = num·r is then off by δ ≈ rem/den (a few ulps of t), where rem = num − t·den is
@@ -353,26 +316,42 @@ fn atan2_arg(y: f64, x: f64) -> Atan2Arg {
 #[inline(always)]
 fn atan2_finish<S: Arith>(a: Atan2Arg, r: f64) -> P2 {
     let t = a.num * r;
-    let (p, e) = S::two_prod(t, a.den);
-    let rem = ((a.num - p) - e) - t * a.den_lo;
+    let rem = atan2_residual::<S>(a, t);
     let s = t * t;
-    let mut poly = ATAN[12];
-    for c in ATAN[..12].iter().rev() {
-        poly = S::madd(poly, s, *c);
-    }
     let mut inv1s = s - 1.0;
     inv1s = S::madd(inv1s, s, 1.0);
     inv1s = S::madd(inv1s, s, -1.0);
     inv1s = S::madd(inv1s, s, 1.0);
     let corr = (rem * r) * inv1s;
+    atan2_sum::<S>(a, t, s, corr)
+}
+
+/// num − t·(den + den_lo): the residual of a rounded quotient t, to first order exact.
+#[inline(always)]
+fn atan2_residual<S: Arith>(a: Atan2Arg, t: f64) -> f64 {
+    let (p, e) = S::two_prod(t, a.den);
+    ((a.num - p) - e) - t * a.den_lo
+}
+
+/// atan2 from the reduced t (s = t²) and the first-order correction of its rounding: the
+/// polynomial, π/4 back where reduced and the quadrant's constant, at pair precision.
+#[inline(always)]
+fn atan2_sum<S: Arith>(a: Atan2Arg, t: f64, s: f64, corr: f64) -> P2 {
+    let mut poly = ATAN[12];
+    for c in ATAN[..12].iter().rev() {
+        poly = S::madd(poly, s, *c);
+    }
     let tail = S::madd(t * s, poly, corr);
     let (r_hi, r_lo) = fast_two_sum(t, tail);
+    // Reduced: r ∈ [−atan(1/3), 0] (t ≤ 0) around π/4.
     let (r_hi, r_lo) = if a.reduce {
         let (h, l) = fast_two_sum(FRAC_PI_4, r_hi);
         fast_two_sum(h, l + (FRAC_PI_4_LO + r_lo))
     } else {
         (r_hi, r_lo)
     };
+    // Quadrants: atan2 = K + σ·r with (K, σ) = (0, +), (π/2, −) if |y| > |x|, and for
+    // x < 0 (or −0) π minus that.
     let (k_hi, k_lo, sigma) = match (a.swap, a.neg_x) {
         (false, false) => (0.0, 0.0, 1.0),
         (true, false) => (FRAC_PI_2, FRAC_PI_2_LO, -1.0),
