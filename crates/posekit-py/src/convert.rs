@@ -120,7 +120,6 @@ where
     E: Send,
     F: Fn(&[f64], &mut [f64]) -> Result<(), E> + Sync + Send,
 {
-    let n = input.len().checked_div(iw).unwrap_or(out.len() / ow.max(1));
     let serial = |input: &[f64], out: &mut [f64], base: usize| -> Result<(), (usize, E)> {
         if iw == 0 {
             for (i, o) in out.chunks_exact_mut(ow).enumerate() {
@@ -141,24 +140,7 @@ where
         }
         Ok(())
     };
-    if n < DETACH_MIN {
-        return serial(input, out, 0);
-    }
-    py.detach(|| {
-        if n < PARALLEL_MIN || iw == 0 || ow == 0 {
-            return serial(input, out, 0);
-        }
-        let errors: Vec<(usize, E)> = input
-            .par_chunks(iw * CHUNK)
-            .zip(out.par_chunks_mut(ow * CHUNK))
-            .enumerate()
-            .filter_map(|(c, (x, o))| serial(x, o, c * CHUNK).err())
-            .collect();
-        errors
-            .into_iter()
-            .min_by_key(|(i, _)| *i)
-            .map_or(Ok(()), Err)
-    })
+    map_chunks(py, input, iw, out, ow, serial)
 }
 
 /// As [`map_items`], for a batch kernel that converts whole runs of items:
@@ -176,12 +158,13 @@ where
     E: Send,
     F: Fn(&[f64], &mut [f64], usize) -> Result<(), (usize, E)> + Sync + Send,
 {
-    let n = input.len().checked_div(iw).unwrap_or(0);
+    let n = input.len().checked_div(iw).unwrap_or(out.len() / ow.max(1));
     if n < DETACH_MIN {
         return f(input, out, 0);
     }
     py.detach(|| {
-        if n < PARALLEL_MIN || ow == 0 {
+        // Items of width 0 on one side cannot be split into chunks of the other.
+        if n < PARALLEL_MIN || iw == 0 || ow == 0 {
             return f(input, out, 0);
         }
         let errors: Vec<(usize, E)> = input
