@@ -504,6 +504,94 @@ pub(crate) fn scatter(dst: &mut [f64], w: usize, flat: &[usize], items: &[f64]) 
     }
 }
 
+/// A class stored as one float64 array `(..., W)` (`(W,)` for a single item): `Rotation`
+/// and `RigidTransform` share their indexing and iteration through it.
+pub(crate) trait Stored:
+    pyo3::PyClass<Frozen = pyo3::pyclass::boolean_struct::False> + Sized
+{
+    /// The Python class name ("Rotation", "RigidTransform").
+    const CLASS: &'static str;
+    /// The item width.
+    const WIDTH: usize;
+    /// The item in error messages ("rotation", "transform").
+    const NOUN: &'static str;
+    /// The storage.
+    fn storage(&self) -> &Py<PyArrayDyn<f64>>;
+    /// An object over a storage array.
+    fn from_storage(a: Bound<'_, PyArrayDyn<f64>>) -> Self;
+}
+
+/// `obj[indexer]`: numpy indexing on the batch axes.
+pub(crate) fn get_item<T: Stored>(
+    this: &T,
+    py: Python<'_>,
+    indexer: &Bound<'_, PyAny>,
+) -> PyResult<T> {
+    let a = this.storage().bind(py);
+    if a.ndim() == 1 {
+        return Err(not_subscriptable::<T>());
+    }
+    let shape = a.shape();
+    let (sel, flat) = select(&shape[..shape.len() - 1], indexer)?;
+    Ok(T::from_storage(gather(py, data(a), T::WIDTH, &sel, &flat)))
+}
+
+/// `obj[indexer] = value` (`value` broadcast to the selection).
+pub(crate) fn set_item<T: Stored>(
+    slf: &Bound<'_, T>,
+    indexer: &Bound<'_, PyAny>,
+    value: &Bound<'_, PyAny>,
+) -> PyResult<()> {
+    let py = slf.py();
+    let value = value
+        .cast::<T>()
+        .map_err(|_| type_error(format!("value must be a {} object", T::CLASS)))?;
+    // Read everything first (value may be self), then take the exclusive borrow: a
+    // method of this object running in another thread (GIL released) makes this a
+    // RuntimeError instead of a data race.
+    let batch = {
+        let me = slf.borrow();
+        let a = me.storage().bind(py);
+        if a.ndim() == 1 {
+            return Err(not_subscriptable::<T>());
+        }
+        let shape = a.shape();
+        shape[..shape.len() - 1].to_vec()
+    };
+    let (shape, flat) = select(&batch, indexer)?;
+    let source = value.borrow().storage().bind(py).clone();
+    let items = broadcast_items(py, source.as_any(), T::WIDTH, &shape)?;
+    let me = slf.try_borrow_mut()?;
+    let mut storage = me.storage().bind(py).clone();
+    scatter(data_mut(&mut storage), T::WIDTH, &flat, &items);
+    Ok(())
+}
+
+/// `iter(obj)`: `map(obj.__getitem__, range(len(obj)))`.
+pub(crate) fn iterate<'py, T: Stored>(slf: &Bound<'py, T>) -> PyResult<Bound<'py, PyAny>> {
+    let py = slf.py();
+    let n = {
+        let me = slf.borrow();
+        let a = me.storage().bind(py);
+        if a.ndim() == 1 {
+            return Err(PyTypeError::new_err(format!(
+                "Single {} is not iterable.",
+                T::NOUN
+            )));
+        }
+        a.shape()[0]
+    };
+    let builtins = py.import("builtins")?;
+    let range = builtins.getattr("range")?.call1((n,))?;
+    builtins
+        .getattr("map")?
+        .call1((slf.as_any().getattr("__getitem__")?, range))
+}
+
+fn not_subscriptable<T: Stored>() -> PyErr {
+    PyTypeError::new_err(format!("Single {} is not subscriptable.", T::NOUN))
+}
+
 // ---------------------------------------------------------------------------------------
 // Arguments
 // ---------------------------------------------------------------------------------------

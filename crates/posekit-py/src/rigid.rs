@@ -4,9 +4,9 @@
 //! SciPy's 4×4 matrices; `as_matrix` computes the matrices.
 
 use crate::convert::{
-    broadcast_items, broadcast_shapes, data, data_mut, f64_array, fmt_shape, gather, map_broadcast,
-    map_infallible, map_items, new_array, num_or_shape, scatter, select, shape_of, type_error,
-    value_error, with_tail, Groups,
+    broadcast_shapes, data, data_mut, f64_array, fmt_shape, gather, get_item, iterate,
+    map_broadcast, map_infallible, map_items, new_array, num_or_shape, set_item, shape_of,
+    type_error, value_error, with_tail, Groups, Stored,
 };
 use crate::rotation::{compose, put_quat, quat, Rotation};
 use numpy::{PyArrayDyn, PyUntypedArrayMethods};
@@ -113,6 +113,18 @@ impl RigidTransform {
                 "Expected `rotation` to be a `Rotation` instance, got {t}."
             ))
         })
+    }
+}
+
+impl Stored for RigidTransform {
+    const CLASS: &'static str = "RigidTransform";
+    const WIDTH: usize = 7;
+    const NOUN: &'static str = "transform";
+    fn storage(&self) -> &Py<PyArrayDyn<f64>> {
+        &self.raw
+    }
+    fn from_storage(a: Bound<'_, PyArrayDyn<f64>>) -> Self {
+        Self::wrap(a)
     }
 }
 
@@ -637,13 +649,7 @@ impl RigidTransform {
 
     /// The transforms `indexer` selects (numpy indexing on the batch axes).
     fn __getitem__(&self, py: Python<'_>, indexer: &Bound<'_, PyAny>) -> PyResult<Self> {
-        if self.is_single(py) {
-            return Err(PyTypeError::new_err(
-                "Single transform is not subscriptable.",
-            ));
-        }
-        let (shape, flat) = select(&self.batch(py), indexer)?;
-        Ok(Self::wrap(gather(py, self.items(py), 7, &shape, &flat)))
+        get_item(self, py, indexer)
     }
 
     /// Sets the transforms `indexer` selects to `value` (broadcast).
@@ -652,42 +658,11 @@ impl RigidTransform {
         indexer: &Bound<'_, PyAny>,
         value: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
-        let py = slf.py();
-        let value = value
-            .cast::<RigidTransform>()
-            .map_err(|_| type_error("value must be a RigidTransform object"))?;
-        // Read everything first (value may be self), then take the exclusive borrow: a
-        // method of this object running in another thread (GIL released) makes this a
-        // RuntimeError instead of a data race.
-        let (batch, single) = {
-            let me = slf.borrow();
-            (me.batch(py), me.is_single(py))
-        };
-        if single {
-            return Err(PyTypeError::new_err(
-                "Single transform is not subscriptable.",
-            ));
-        }
-        let (shape, flat) = select(&batch, indexer)?;
-        let source = value.borrow().raw.bind(py).clone();
-        let items = broadcast_items(py, source.as_any(), 7, &shape)?;
-        let me = slf.try_borrow_mut()?;
-        let mut storage = me.raw.bind(py).clone();
-        scatter(data_mut(&mut storage), 7, &flat, &items);
-        Ok(())
+        set_item(slf, indexer, value)
     }
 
     fn __iter__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
-        let py = slf.py();
-        let me = slf.borrow();
-        if me.is_single(py) {
-            return Err(PyTypeError::new_err("Single transform is not iterable."));
-        }
-        let builtins = py.import("builtins")?;
-        let range = builtins.getattr("range")?.call1((me.batch(py)[0],))?;
-        builtins
-            .getattr("map")?
-            .call1((slf.getattr("__getitem__")?, range))
+        iterate(slf)
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {

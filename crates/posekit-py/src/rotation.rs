@@ -1,9 +1,9 @@
 //! `posekit.Rotation`: SciPy 1.17's `Rotation`, on posekit's exact conversions.
 
 use crate::convert::{
-    broadcast_items, broadcast_shapes, data, data_mut, f64_array, f64_scalar, fmt_shape, gather,
+    broadcast_shapes, data, data_mut, f64_array, f64_scalar, fmt_shape, gather, get_item, iterate,
     map_broadcast, map_chunks, map_infallible, map_items, new_array, num_or_shape, plain_error,
-    scatter, select, shape_of, try_map_broadcast, type_error, value_error, with_tail, Groups,
+    set_item, shape_of, try_map_broadcast, type_error, value_error, with_tail, Groups, Stored,
 };
 use crate::davenport;
 use numpy::{PyArray1, PyArrayDyn, PyUntypedArrayMethods};
@@ -122,11 +122,6 @@ impl Rotation {
     /// Wraps a `(..., 4)` array that this crate owns.
     pub(crate) fn wrap(a: Bound<'_, PyArrayDyn<f64>>) -> Self {
         Self { quat: a.unbind() }
-    }
-
-    /// The storage.
-    pub(crate) fn array<'a, 'py>(&'a self, py: Python<'py>) -> &'a Bound<'py, PyArrayDyn<f64>> {
-        self.quat.bind(py)
     }
 
     /// The quaternions, flat.
@@ -324,6 +319,18 @@ impl Rotation {
 // ---------------------------------------------------------------------------------------
 // The Python class
 // ---------------------------------------------------------------------------------------
+
+impl Stored for Rotation {
+    const CLASS: &'static str = "Rotation";
+    const WIDTH: usize = 4;
+    const NOUN: &'static str = "rotation";
+    fn storage(&self) -> &Py<PyArrayDyn<f64>> {
+        &self.quat
+    }
+    fn from_storage(a: Bound<'_, PyArrayDyn<f64>>) -> Self {
+        Self::wrap(a)
+    }
+}
 
 #[pymethods]
 impl Rotation {
@@ -997,13 +1004,7 @@ impl Rotation {
 
     /// The rotations `indexer` selects (numpy indexing on the batch axes).
     fn __getitem__(&self, py: Python<'_>, indexer: &Bound<'_, PyAny>) -> PyResult<Self> {
-        if self.is_single(py) {
-            return Err(PyTypeError::new_err(
-                "Single rotation is not subscriptable.",
-            ));
-        }
-        let (shape, flat) = select(&self.batch(py), indexer)?;
-        Ok(Self::wrap(gather(py, self.quats(py), 4, &shape, &flat)))
+        get_item(self, py, indexer)
     }
 
     /// Sets the rotations `indexer` selects to `value` (broadcast).
@@ -1012,29 +1013,7 @@ impl Rotation {
         indexer: &Bound<'_, PyAny>,
         value: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
-        let py = slf.py();
-        let value = value
-            .cast::<Rotation>()
-            .map_err(|_| type_error("value must be a Rotation object"))?;
-        // Read everything first (value may be self), then take the exclusive borrow: a
-        // method of this object running in another thread (GIL released) makes this a
-        // RuntimeError instead of a data race.
-        let (batch, single) = {
-            let me = slf.borrow();
-            (me.batch(py), me.is_single(py))
-        };
-        if single {
-            return Err(PyTypeError::new_err(
-                "Single rotation is not subscriptable.",
-            ));
-        }
-        let (shape, flat) = select(&batch, indexer)?;
-        let source = value.borrow().array(py).clone();
-        let items = broadcast_items(py, source.as_any(), 4, &shape)?;
-        let me = slf.try_borrow_mut()?;
-        let mut storage = me.array(py).clone();
-        scatter(data_mut(&mut storage), 4, &flat, &items);
-        Ok(())
+        set_item(slf, indexer, value)
     }
 
     /// The identity: a single one, `num` of them, or a batch of `shape`.
@@ -1239,17 +1218,7 @@ impl Rotation {
     }
 
     fn __iter__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
-        let py = slf.py();
-        let me = slf.borrow();
-        if me.is_single(py) {
-            return Err(PyTypeError::new_err("Single rotation is not iterable."));
-        }
-        let n = me.batch(py)[0];
-        let builtins = py.import("builtins")?;
-        let range = builtins.getattr("range")?.call1((n,))?;
-        builtins
-            .getattr("map")?
-            .call1((slf.getattr("__getitem__")?, range))
+        iterate(slf)
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
