@@ -347,7 +347,7 @@ impl Camera {
         parts: &Parts,
         jacobians: bool,
     ) -> PyResult<Py<PyAny>> {
-        let width: usize = parts.iter().map(|(_, t)| t.iter().product::<usize>()).sum();
+        let width = Self::width(parts);
         let mut arrays = Vec::with_capacity(parts.len());
         let mut offset = 0;
         for (name, tail) in parts {
