@@ -276,18 +276,6 @@ const fn kernel_name(k: RobustKernel) -> &'static str {
     }
 }
 
-const fn termination_name(t: Termination) -> &'static str {
-    match t {
-        Termination::RelativeDecrease => "relative_decrease",
-        Termination::StepNorm => "step_norm",
-        Termination::AbsoluteCost => "absolute_cost",
-        Termination::MaxIterations => "max_iterations",
-        Termination::DampingLimit => "damping_limit",
-        Termination::CostIncreased => "cost_increased",
-        Termination::Trivial => "trivial",
-    }
-}
-
 /// A pose the picture can place: its position.
 trait Position: Optimizable {
     /// 2D graphs get a top view only.
@@ -844,14 +832,14 @@ fn to_text(r: &Report) -> String {
             st.accepted,
             short(st.initial_cost),
             short(st.final_cost),
-            termination_name(st.termination).replace('_', " "),
+            st.termination.name().replace('_', " "),
             ms(st.time)
         );
     }
     let _ = writeln!(
         s,
         "termination  {} ({}), {} iterations",
-        termination_name(r.termination).replace('_', " "),
+        r.termination.name().replace('_', " "),
         if r.termination.converged() || r.termination == Termination::DampingLimit {
             "converged"
         } else {
@@ -900,7 +888,7 @@ fn to_json(r: &Report) -> Value {
                 "final_cost": json_f64(st.final_cost),
                 "iterations": st.iterations,
                 "accepted": st.accepted,
-                "termination": termination_name(st.termination),
+                "termination": st.termination.name(),
                 "time_s": secs(st.time),
             })
         })
@@ -938,7 +926,7 @@ fn to_json(r: &Report) -> Value {
         "final": r.final_.to_json(o.objective),
         "stages": stages,
         "iterations": r.iterations,
-        "termination": termination_name(r.termination),
+        "termination": r.termination.name(),
         "converged": r.termination.converged() || r.termination == Termination::DampingLimit,
         "information": {
             "not_positive_definite": r.not_positive_definite,

@@ -249,6 +249,25 @@ pub enum Termination {
 }
 
 impl Termination {
+    /// The name used in reports (JSON, Python): `relative_decrease`, `step_norm`, …
+    ///
+    /// ```
+    /// use posekit_pgo::Termination;
+    /// assert_eq!(Termination::MaxIterations.name(), "max_iterations");
+    /// ```
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::RelativeDecrease => "relative_decrease",
+            Self::StepNorm => "step_norm",
+            Self::AbsoluteCost => "absolute_cost",
+            Self::MaxIterations => "max_iterations",
+            Self::DampingLimit => "damping_limit",
+            Self::CostIncreased => "cost_increased",
+            Self::Trivial => "trivial",
+        }
+    }
+
     /// Whether it is a convergence criterion (not a limit).
     #[must_use]
     pub const fn converged(self) -> bool {

@@ -13,7 +13,7 @@ use posekit::{Error, Pose3, Quat, Vector3};
 use posekit_pgo::{
     AnyPoseGraph, Cost, GraphPose, InformationRepair, Initialization, IterationReport, LoadError,
     Method, Objective, Optimizable, Options, Pose2, PoseGraph as CoreGraph, ReadError,
-    RobustKernel, Solution, SolveError, Termination,
+    RobustKernel, Solution, SolveError,
 };
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -196,19 +196,6 @@ fn parse_robust(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<RobustKernel>
         _ => Err(PyValueError::new_err(format!(
             "Expected the robust kernel to be 'huber' or 'cauchy', got '{name}'."
         ))),
-    }
-}
-
-/// The Python name of a termination.
-fn termination_name(t: Termination) -> &'static str {
-    match t {
-        Termination::RelativeDecrease => "relative_decrease",
-        Termination::StepNorm => "step_norm",
-        Termination::AbsoluteCost => "absolute_cost",
-        Termination::MaxIterations => "max_iterations",
-        Termination::DampingLimit => "damping_limit",
-        Termination::CostIncreased => "cost_increased",
-        Termination::Trivial => "trivial",
     }
 }
 
@@ -509,7 +496,7 @@ impl OptimizeResult {
     /// `"max_iterations"`, `"damping_limit"`, `"cost_increased"` or `"trivial"`.
     #[getter]
     fn termination(&self) -> &'static str {
-        with_solution!(&self.solution, |s, _P| termination_name(s.termination))
+        with_solution!(&self.solution, |s, _P| s.termination.name())
     }
 
     /// Whether the last stage stopped on a convergence criterion (not a limit).
@@ -532,7 +519,7 @@ impl OptimizeResult {
             d.set_item("final_cost", st.final_cost)?;
             d.set_item("iterations", st.iterations)?;
             d.set_item("accepted", st.accepted)?;
-            d.set_item("termination", termination_name(st.termination))?;
+            d.set_item("termination", st.termination.name())?;
             d.set_item("time", secs(st.time))?;
             list.append(d)?;
         }
