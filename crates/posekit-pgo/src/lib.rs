@@ -76,6 +76,7 @@
 //!   *Linear Algebra Appl.* 103, 1988.
 #![warn(missing_docs)]
 
+mod block_cholesky;
 pub mod g2o;
 pub mod graph;
 mod group;

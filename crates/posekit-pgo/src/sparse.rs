@@ -1,5 +1,5 @@
 //! Block-sparse symmetric positive definite systems, factorised with faer's supernodal
-//! Cholesky.
+//! Cholesky or, for factors of small supernodes, posekit's own (`block_cholesky.rs`).
 //!
 //! The pose-graph solvers assemble normal equations `H δ = −g` whose sparsity is that of the
 //! graph: one `B × B` block per free vertex on the diagonal and one per pair of free
@@ -7,13 +7,16 @@
 //! everything structural is computed once, in [`BlockPattern::new`] and
 //! [`BlockSystem::new`]:
 //!
-//! 1. a fill-reducing ordering of the *block* graph (faer's AMD on the vertices, not on the
-//!    `B·n` scalar unknowns: a smaller problem, and the blocks stay contiguous so that they
-//!    form the supernodes),
+//! 1. a fill-reducing ordering of the *block* graph (faer's AMD or a nested dissection on
+//!    the vertices, not on the `B·n` scalar unknowns: a smaller problem, and the blocks
+//!    stay contiguous so that they form the supernodes), postordered,
 //! 2. the lower-triangular scalar pattern of `H` in that order (compressed columns), with
 //!    every block's offset, so that assembly writes straight into the value array that the
 //!    factorisation reads (no triplets, no sort, no permutation per iteration),
-//! 3. the supernodal symbolic factorisation, and every scratch buffer.
+//! 3. the supernodal symbolic factorisation, and every scratch buffer. Which code
+//!    factorises is decided from the block structure: posekit's blocked supernodal
+//!    Cholesky where supernodes are small (the 2D data sets, the initialisation's systems:
+//!    up to 3× faster than faer there), faer's where they are large.
 //!
 //! Each iteration then only zeroes the values, adds the blocks, copies them with the
 //! damping on the diagonal and runs the numeric factorisation and the two triangular solves —
@@ -30,6 +33,7 @@
 // Matrix code indexes rows and columns: range loops say what they do.
 #![allow(clippy::needless_range_loop)]
 
+use crate::block_cholesky::{elimination_tree, postorder, BlockCholesky, BlockSymbolic};
 use crate::ordering;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
@@ -37,6 +41,7 @@ use faer::sparse::linalg::cholesky::{simplicial, supernodal};
 use faer::sparse::linalg::SymbolicSupernodalParams;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Spec};
+use std::sync::{Arc, OnceLock};
 
 /// Why a factorisation failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,6 +67,10 @@ pub(crate) struct BlockPattern {
     /// Σ over the block columns of the factor of their block counts (diagonal included), for
     /// the chosen order: the factor's size before any scalar structure exists.
     factor_blocks: f64,
+    /// The block-level supernodal structure, computed when a [`BlockSystem`] first needs it
+    /// and shared by every system over this pattern (clones included): it is the same for
+    /// every block size.
+    symbolic: Arc<OnceLock<BlockSymbolic>>,
 }
 
 impl BlockPattern {
@@ -72,51 +81,28 @@ impl BlockPattern {
         nb: usize,
         pairs: &[(usize, usize)],
     ) -> Result<(Self, Vec<usize>), SparseError> {
-        let (pos, factor_blocks) = fill_reducing_order(nb, pairs)?;
-        // Lower block pattern in elimination order.
-        let mut count = vec![0usize; nb + 1];
-        for &(a, b) in pairs {
-            let (pa, pb) = (pos[a], pos[b]);
-            count[pa.min(pb)] += 1;
-        }
-        let mut bptr = vec![0usize; nb + 1];
-        for q in 0..nb {
-            bptr[q + 1] = bptr[q] + count[q];
-        }
-        let mut fill = bptr.clone();
-        let mut brow = vec![0usize; bptr[nb]];
-        for &(a, b) in pairs {
-            let (pa, pb) = (pos[a], pos[b]);
-            let q = pa.min(pb);
-            brow[fill[q]] = pa.max(pb);
-            fill[q] += 1;
-        }
-        // Sort and deduplicate each column (parallel edges share a block).
-        let mut out_ptr = vec![0usize; nb + 1];
-        let mut w = 0;
-        for q in 0..nb {
-            let col = &mut brow[bptr[q]..bptr[q + 1]];
-            col.sort_unstable();
-            let start = w;
-            let mut last = usize::MAX;
-            for k in bptr[q]..bptr[q + 1] {
-                let p = brow[k];
-                if p != last {
-                    brow[w] = p;
-                    w += 1;
-                    last = p;
-                }
+        let (mut pos, factor_blocks) = fill_reducing_order(nb, pairs)?;
+        let (mut bptr, mut brow) = lower_pattern(nb, pairs, &pos);
+        // Postorder the elimination tree (same fill): chains become consecutive columns,
+        // which the supernodes of either factorisation need.
+        let order = postorder(&elimination_tree(nb, &bptr, &brow));
+        if order.iter().enumerate().any(|(k, &q)| k != q) {
+            let mut rank = vec![0usize; nb];
+            for (k, &q) in order.iter().enumerate() {
+                rank[q] = k;
             }
-            out_ptr[q] = start;
+            for p in &mut pos {
+                *p = rank[*p];
+            }
+            (bptr, brow) = lower_pattern(nb, pairs, &pos);
         }
-        out_ptr[nb] = w;
-        brow.truncate(w);
         let pattern = Self {
             nb,
             pos,
-            bptr: out_ptr,
+            bptr,
             brow,
             factor_blocks,
+            symbolic: Arc::default(),
         };
         let slots = pairs.iter().map(|&(a, b)| pattern.slot(a, b)).collect();
         Ok((pattern, slots))
@@ -145,6 +131,12 @@ impl BlockPattern {
         8.0 * (b * b) as f64 * self.factor_blocks
     }
 
+    /// The supernodal structure of the factor (block level).
+    pub(crate) fn block_symbolic(&self) -> &BlockSymbolic {
+        self.symbolic
+            .get_or_init(|| BlockSymbolic::new(self.nb, &self.bptr, &self.brow))
+    }
+
     /// The slot of the off-diagonal block of variables `a ≠ b` (which must be in the pattern).
     pub(crate) fn slot(&self, a: usize, b: usize) -> usize {
         let (pa, pb) = (self.pos[a], self.pos[b]);
@@ -152,6 +144,49 @@ impl BlockPattern {
         let col = &self.brow[self.bptr[q]..self.bptr[q + 1]];
         self.bptr[q] + col.binary_search(&p).expect("pair in the pattern")
     }
+}
+
+/// The lower block pattern of the pairs in the elimination positions `pos`: column `q`'s
+/// block rows `brow[bptr[q]..bptr[q + 1]]`, sorted, deduplicated, all `> q`.
+fn lower_pattern(nb: usize, pairs: &[(usize, usize)], pos: &[usize]) -> (Vec<usize>, Vec<usize>) {
+    let mut count = vec![0usize; nb + 1];
+    for &(a, b) in pairs {
+        let (pa, pb) = (pos[a], pos[b]);
+        count[pa.min(pb)] += 1;
+    }
+    let mut bptr = vec![0usize; nb + 1];
+    for q in 0..nb {
+        bptr[q + 1] = bptr[q] + count[q];
+    }
+    let mut fill = bptr.clone();
+    let mut brow = vec![0usize; bptr[nb]];
+    for &(a, b) in pairs {
+        let (pa, pb) = (pos[a], pos[b]);
+        let q = pa.min(pb);
+        brow[fill[q]] = pa.max(pb);
+        fill[q] += 1;
+    }
+    // Sort and deduplicate each column (parallel edges share a block).
+    let mut out_ptr = vec![0usize; nb + 1];
+    let mut w = 0;
+    for q in 0..nb {
+        let col = &mut brow[bptr[q]..bptr[q + 1]];
+        col.sort_unstable();
+        let start = w;
+        let mut last = usize::MAX;
+        for k in bptr[q]..bptr[q + 1] {
+            let p = brow[k];
+            if p != last {
+                brow[w] = p;
+                w += 1;
+                last = p;
+            }
+        }
+        out_ptr[q] = start;
+    }
+    out_ptr[nb] = w;
+    brow.truncate(w);
+    (out_ptr, brow)
 }
 
 /// The elimination position of every block variable: AMD or nested dissection on the block
@@ -381,7 +416,7 @@ fn symmetric_residual(
 }
 
 /// A symmetric positive definite system over a [`BlockPattern`] with `B × B` blocks: the
-/// lower triangle of `H` (values in place), a right-hand side, and the supernodal Cholesky
+/// lower triangle of `H` (values in place), a right-hand side, and the Cholesky
 /// factorisation of `H + D` for a diagonal damping `D`.
 pub(crate) struct BlockSystem<const B: usize> {
     pattern: BlockPattern,
@@ -397,6 +432,27 @@ pub(crate) struct BlockSystem<const B: usize> {
     damped: bool,
     /// The index in `h` of each diagonal entry, in elimination order.
     diag: Vec<usize>,
+    factor: Factorization<B>,
+    /// The relative residual the refinement must reach (`REFINE_TOLERANCE` unless set).
+    refine_tolerance: f64,
+    /// The right-hand side, in elimination order.
+    rhs: Vec<f64>,
+    /// The solution, in elimination order (the solve works in place).
+    x: Vec<f64>,
+    /// The largest number of right-hand sides the scratch is sized for.
+    max_rhs: usize,
+}
+
+/// Which code factorises a [`BlockSystem`].
+enum Factorization<const B: usize> {
+    /// Factors below [`BLOCKED_MAX_VALUES`] values: `block_cholesky.rs`.
+    Blocked(Box<BlockCholesky<B>>),
+    /// Larger ones: faer's supernodal Cholesky, in single precision first if large enough.
+    Supernodal(Box<SupernodalFactor>),
+}
+
+/// faer's supernodal factor of a [`BlockSystem`], with the single-precision variant.
+struct SupernodalFactor {
     symbolic: supernodal::SymbolicSupernodalCholesky<usize>,
     /// The double-precision factor's values (allocated when first needed: large systems
     /// start with the single-precision factor).
@@ -406,18 +462,22 @@ pub(crate) struct BlockSystem<const B: usize> {
     single: Option<SingleFactor>,
     /// Whether the last factorisation is the single-precision one.
     in_single: bool,
-    /// The relative residual the refinement must reach (`REFINE_TOLERANCE` unless set).
-    refine_tolerance: f64,
     /// The right-hand side and the residual of the refinement.
     refine_b: Vec<f64>,
     refine_r: Vec<f64>,
-    /// The right-hand side, in elimination order.
-    rhs: Vec<f64>,
-    /// The solution, in elimination order (the solve works in place).
-    x: Vec<f64>,
-    /// The largest number of right-hand sides the scratch is sized for.
-    max_rhs: usize,
 }
+
+/// Factors with fewer values than this (8 MB in double precision) and with at most
+/// [`BLOCKED_MAX_WORK`] multiply-adds per supernode use [`BlockCholesky`] …
+const BLOCKED_MAX_VALUES: usize = SINGLE_PRECISION_MIN_VALUES;
+/// … where faer's per-supernode overhead dominates. Measured per factorisation (first
+/// one, page faults included): M3500's LM system (3×3 blocks, 10 k multiply-adds per
+/// supernode) 1.9 ms against faer's 4.1 ms, its initialisation's 1.3 / 0.37 ms against
+/// 2.3 / 1.1 ms, smallGrid3D's 3×3 system (21 k) 0.18 ms against 0.34 ms; from ~50 k on faer's
+/// blocked dense kernels win (sphere2500's 3×3 system, 57 k: 6.8 ms against 6.2 ms;
+/// torus3D's, 108 k: 24 ms against 11 ms; parking-garage's 6×6, 361 k: 8.2 ms against
+/// 4.6 ms).
+const BLOCKED_MAX_WORK: f64 = 40_000.0;
 
 impl<const B: usize> BlockSystem<B> {
     /// The structure, the symbolic factorisation and the scratch for up to `max_rhs`
@@ -433,8 +493,23 @@ impl<const B: usize> BlockSystem<B> {
         max_rhs: usize,
         single_min_values: usize,
     ) -> Result<Self, SparseError> {
+        let values = pattern.estimated_factor_bytes(B) / 8.0;
+        let blocked = values < BLOCKED_MAX_VALUES as f64 && values < single_min_values as f64 && {
+            let symbolic = pattern.block_symbolic();
+            symbolic.multiply_adds(B) <= BLOCKED_MAX_WORK * symbolic.len() as f64
+        };
+        Self::with_factorization(pattern, max_rhs, single_min_values, blocked)
+    }
+
+    fn with_factorization(
+        pattern: BlockPattern,
+        max_rhs: usize,
+        single_min_values: usize,
+        blocked: bool,
+    ) -> Result<Self, SparseError> {
         let nb = pattern.nb;
         let n = nb * B;
+        let max_rhs = max_rhs.max(1);
         // Scalar lower CSC: column qB + c holds the diagonal block's rows qB + c .. qB + B,
         // then, for each off-diagonal block row p of block column q, rows pB .. pB + B.
         let mut col_ptr = vec![0usize; n + 1];
@@ -462,72 +537,17 @@ impl<const B: usize> BlockSystem<B> {
             }
         }
         debug_assert_eq!(row_idx.len(), nnz);
-        // The symbolic analysis reads the upper triangle: the transpose of the pattern.
-        let mut ucount = vec![0usize; n + 1];
-        for &r in &row_idx {
-            ucount[r + 1] += 1;
-        }
-        for k in 0..n {
-            ucount[k + 1] += ucount[k];
-        }
-        let mut ufill = ucount.clone();
-        let mut urow = vec![0usize; nnz];
-        for c in 0..n {
-            for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
-                urow[ufill[r]] = c;
-                ufill[r] += 1;
-            }
-        }
-        let upper = SymbolicSparseColMatRef::new_checked(n, n, &ucount, None, &urow);
-        let mut etree = vec![0isize; n];
-        let mut col_counts = vec![0usize; n];
-        let symbolic = {
-            let req = StackReq::or(
-                simplicial::prefactorize_symbolic_cholesky_scratch::<usize>(n, nnz),
-                supernodal::factorize_supernodal_symbolic_cholesky_scratch::<usize>(n),
-            );
-            let mut mem = MemBuffer::try_new(req).map_err(|_| SparseError::Resources)?;
-            let stack = MemStack::new(&mut mem);
-            let etree_ref = simplicial::prefactorize_symbolic_cholesky(
-                &mut etree,
-                &mut col_counts,
-                upper,
-                stack,
-            );
-            supernodal::factorize_supernodal_symbolic_cholesky(
-                upper,
-                etree_ref,
-                &col_counts,
-                stack,
-                SymbolicSupernodalParams::default(),
-            )
-            .map_err(|_| SparseError::Resources)?
-        };
-        drop((urow, ucount, ufill));
-        let par = Par::Seq;
-        let req = StackReq::or(
-            supernodal::factorize_supernodal_numeric_llt_scratch::<usize, f64>(
-                &symbolic,
-                par,
-                Spec::<LltParams, f64>::default(),
-            ),
-            symbolic.solve_in_place_scratch::<f64>(max_rhs.max(1), par),
-        );
-        let mem = MemBuffer::try_new(req).map_err(|_| SparseError::Resources)?;
-        let single = if symbolic.len_val() >= single_min_values {
-            Some(SingleFactor::new(&symbolic, nnz, max_rhs.max(1))?)
+        let factor = if blocked {
+            Factorization::Blocked(Box::new(BlockCholesky::new(
+                pattern.block_symbolic().clone(),
+            )))
         } else {
-            None
-        };
-        let l = if single.is_some() {
-            Vec::new()
-        } else {
-            zeroed_with_huge_pages(symbolic.len_val())
-        };
-        let refine = if single.is_some() {
-            n * max_rhs.max(1)
-        } else {
-            0
+            Factorization::Supernodal(Box::new(SupernodalFactor::new(
+                &col_ptr,
+                &row_idx,
+                max_rhs,
+                single_min_values,
+            )?))
         };
         Ok(Self {
             pattern,
@@ -537,17 +557,11 @@ impl<const B: usize> BlockSystem<B> {
             hdiag: vec![0.0; n],
             damped: false,
             diag,
-            symbolic,
-            l,
-            mem,
-            single,
-            in_single: false,
+            factor,
             refine_tolerance: REFINE_TOLERANCE,
-            refine_b: vec![0.0; refine],
-            refine_r: vec![0.0; refine],
-            rhs: vec![0.0; n * max_rhs.max(1)],
-            x: vec![0.0; n * max_rhs.max(1)],
-            max_rhs: max_rhs.max(1),
+            rhs: vec![0.0; n * max_rhs],
+            x: vec![0.0; n * max_rhs],
+            max_rhs,
         })
     }
 
@@ -571,8 +585,11 @@ impl<const B: usize> BlockSystem<B> {
 
     /// The bytes of the factor's values.
     pub(crate) fn factor_bytes(&self) -> usize {
-        // the double-precision factor, allocated or not (it is the fallback)
-        8 * self.symbolic.len_val()
+        match &self.factor {
+            Factorization::Blocked(c) => 8 * c.len_val(),
+            // the double-precision factor, allocated or not (it is the fallback)
+            Factorization::Supernodal(f) => 8 * f.symbolic.len_val(),
+        }
     }
 
     /// `H[v, v] += m` (only the lower triangle of `m` is read).
@@ -657,128 +674,31 @@ impl<const B: usize> BlockSystem<B> {
                 self.h[self.diag[i]] = self.hdiag[i] + shift(v, r, self.hdiag[i]);
             }
         }
-        let n = self.dim();
-        if n == 0 {
+        if self.dim() == 0 {
             return Ok(());
         }
-        if let Some(single) = &mut self.single {
-            if single.factor(&self.col_ptr, &self.row_idx, &self.h, &self.symbolic) {
-                self.in_single = true;
-                return Ok(());
-            }
-            // Not positive definite in single precision: double from now on (and the
-            // single-precision buffers freed before the double factor is allocated).
-            self.single = None;
+        match &mut self.factor {
+            Factorization::Blocked(c) => c.factor(&self.col_ptr, &self.row_idx, &self.h),
+            Factorization::Supernodal(f) => f.factor(&self.col_ptr, &self.row_idx, &self.h),
         }
-        self.factor_double()
-    }
-
-    /// Factorises the (damped) `h` in double precision.
-    fn factor_double(&mut self) -> Result<(), SparseError> {
-        self.in_single = false;
-        let n = self.dim();
-        if self.l.is_empty() {
-            self.l = zeroed_with_huge_pages(self.symbolic.len_val());
-        }
-        // SAFETY of the view: the pattern was built sorted, in bounds, without duplicates.
-        let sym = SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
-        let a = SparseColMatRef::new(sym, &self.h);
-        supernodal::factorize_supernodal_numeric_llt(
-            &mut self.l,
-            a,
-            LltRegularization::default(),
-            &self.symbolic,
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-            Spec::<LltParams, f64>::default(),
-        )
-        .map(|_| ())
-        .map_err(|_| SparseError::NotPositiveDefinite)
     }
 
     /// Solves in place: `self.x[..n·ncols]` holds the right-hand sides (elimination order)
-    /// and receives the solutions. With the single-precision factor, iterative refinement
-    /// in double precision: x ← x + L⁻ᵀL⁻¹(b − (H + D)x) until the residual is at
-    /// rounding level; if it does not contract, the double-precision factor is made and
-    /// used instead.
+    /// and receives the solutions.
     fn solve_in_place(&mut self, ncols: usize) {
         let n = self.dim();
-        if self.in_single {
-            if self.refine(ncols) {
-                return;
-            }
-            self.single = None;
-            self.x[..n * ncols].copy_from_slice(&self.refine_b[..n * ncols]);
-            if self.factor_double().is_err() {
-                // The refinement already failed on this matrix, and so does the double
-                // factorisation: hand LM a non-finite step, which it rejects.
-                self.x[..n * ncols].fill(f64::NAN);
-                return;
-            }
+        let x = &mut self.x[..n * ncols];
+        match &mut self.factor {
+            Factorization::Blocked(c) => c.solve_in_place(x, ncols),
+            Factorization::Supernodal(f) => f.solve_in_place(
+                &self.col_ptr,
+                &self.row_idx,
+                &self.h,
+                self.refine_tolerance,
+                x,
+                ncols,
+            ),
         }
-        let x = MatMut::from_column_major_slice_mut(&mut self.x[..n * ncols], n, ncols);
-        supernodal::SupernodalLltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
-            Conj::No,
-            x,
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-        );
-    }
-
-    /// Iterative refinement with the single-precision factor (`refine_tolerance`,
-    /// `REFINE_STEPS`); false if it does not converge.
-    fn refine(&mut self, ncols: usize) -> bool {
-        let n = self.dim();
-        let Some(single) = &mut self.single else {
-            return false;
-        };
-        let (b, r, x) = (
-            &mut self.refine_b[..n * ncols],
-            &mut self.refine_r[..n * ncols],
-            &mut self.x[..n * ncols],
-        );
-        b.copy_from_slice(x);
-        single.solve(&self.symbolic, x, ncols);
-        // ‖A‖_F of the symmetric matrix from its lower triangle.
-        let mut a_frob2 = 0.0;
-        for c in 0..n {
-            for k in self.col_ptr[c]..self.col_ptr[c + 1] {
-                let v = self.h[k] * self.h[k];
-                a_frob2 += if self.row_idx[k] == c { v } else { 2.0 * v };
-            }
-        }
-        let floor = (n as f64).sqrt() * f64::EPSILON * a_frob2.sqrt();
-        for col in 0..ncols {
-            let (bc, rc, xc) = (
-                &b[col * n..(col + 1) * n],
-                &mut r[col * n..(col + 1) * n],
-                &mut x[col * n..(col + 1) * n],
-            );
-            let bnorm = bc.iter().map(|v| v * v).sum::<f64>().sqrt();
-            let mut converged = false;
-            let mut previous = f64::INFINITY;
-            for _ in 0..=REFINE_STEPS {
-                symmetric_residual(&self.col_ptr, &self.row_idx, &self.h, bc, xc, rc);
-                let rnorm = rc.iter().map(|v| v * v).sum::<f64>().sqrt();
-                let xnorm = xc.iter().map(|v| v * v).sum::<f64>().sqrt();
-                if !(rnorm.is_finite() && xnorm.is_finite()) || rnorm > 0.5 * previous {
-                    return false;
-                }
-                if rnorm <= (self.refine_tolerance * bnorm).max(floor * xnorm) {
-                    converged = true;
-                    break;
-                }
-                previous = rnorm;
-                single.solve(&self.symbolic, rc, 1);
-                for (xi, ri) in xc.iter_mut().zip(rc.iter()) {
-                    *xi += ri;
-                }
-            }
-            if !converged {
-                return false;
-            }
-        }
-        true
     }
 
     /// Solves `(H + D) x = rhs` with the last factorisation for the first `ncols` right-hand
@@ -845,6 +765,248 @@ impl<const B: usize> BlockSystem<B> {
             }
         }
         sum
+    }
+
+    /// faer's factor, if this system uses it (tests of the mixed precision).
+    #[cfg(test)]
+    fn supernodal(&self) -> &SupernodalFactor {
+        match &self.factor {
+            Factorization::Supernodal(f) => f,
+            Factorization::Blocked(_) => panic!("a blocked factorisation"),
+        }
+    }
+}
+
+impl SupernodalFactor {
+    /// The symbolic factorisation of the scalar lower CSC `(col_ptr, row_idx)` and the
+    /// buffers for up to `max_rhs` right-hand sides.
+    fn new(
+        col_ptr: &[usize],
+        row_idx: &[usize],
+        max_rhs: usize,
+        single_min_values: usize,
+    ) -> Result<Self, SparseError> {
+        let n = col_ptr.len() - 1;
+        let nnz = row_idx.len();
+        // The symbolic analysis reads the upper triangle: the transpose of the pattern.
+        let mut ucount = vec![0usize; n + 1];
+        for &r in row_idx {
+            ucount[r + 1] += 1;
+        }
+        for k in 0..n {
+            ucount[k + 1] += ucount[k];
+        }
+        let mut ufill = ucount.clone();
+        let mut urow = vec![0usize; nnz];
+        for c in 0..n {
+            for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
+                urow[ufill[r]] = c;
+                ufill[r] += 1;
+            }
+        }
+        let upper = SymbolicSparseColMatRef::new_checked(n, n, &ucount, None, &urow);
+        let mut etree = vec![0isize; n];
+        let mut col_counts = vec![0usize; n];
+        let symbolic = {
+            let req = StackReq::or(
+                simplicial::prefactorize_symbolic_cholesky_scratch::<usize>(n, nnz),
+                supernodal::factorize_supernodal_symbolic_cholesky_scratch::<usize>(n),
+            );
+            let mut mem = MemBuffer::try_new(req).map_err(|_| SparseError::Resources)?;
+            let stack = MemStack::new(&mut mem);
+            let etree_ref = simplicial::prefactorize_symbolic_cholesky(
+                &mut etree,
+                &mut col_counts,
+                upper,
+                stack,
+            );
+            supernodal::factorize_supernodal_symbolic_cholesky(
+                upper,
+                etree_ref,
+                &col_counts,
+                stack,
+                SymbolicSupernodalParams::default(),
+            )
+            .map_err(|_| SparseError::Resources)?
+        };
+        drop((urow, ucount, ufill));
+        let par = Par::Seq;
+        let req = StackReq::or(
+            supernodal::factorize_supernodal_numeric_llt_scratch::<usize, f64>(
+                &symbolic,
+                par,
+                Spec::<LltParams, f64>::default(),
+            ),
+            symbolic.solve_in_place_scratch::<f64>(max_rhs, par),
+        );
+        let mem = MemBuffer::try_new(req).map_err(|_| SparseError::Resources)?;
+        let single = if symbolic.len_val() >= single_min_values {
+            Some(SingleFactor::new(&symbolic, nnz, max_rhs)?)
+        } else {
+            None
+        };
+        let l = if single.is_some() {
+            Vec::new()
+        } else {
+            zeroed_with_huge_pages(symbolic.len_val())
+        };
+        let refine = if single.is_some() { n * max_rhs } else { 0 };
+        Ok(Self {
+            symbolic,
+            l,
+            mem,
+            single,
+            in_single: false,
+            refine_b: vec![0.0; refine],
+            refine_r: vec![0.0; refine],
+        })
+    }
+
+    /// Factorises `a` (the lower CSC), in single precision first where that is enabled.
+    fn factor(
+        &mut self,
+        col_ptr: &[usize],
+        row_idx: &[usize],
+        a: &[f64],
+    ) -> Result<(), SparseError> {
+        if let Some(single) = &mut self.single {
+            if single.factor(col_ptr, row_idx, a, &self.symbolic) {
+                self.in_single = true;
+                return Ok(());
+            }
+            // Not positive definite in single precision: double from now on (and the
+            // single-precision buffers freed before the double factor is allocated).
+            self.single = None;
+        }
+        self.factor_double(col_ptr, row_idx, a)
+    }
+
+    /// Factorises `a` in double precision.
+    fn factor_double(
+        &mut self,
+        col_ptr: &[usize],
+        row_idx: &[usize],
+        a: &[f64],
+    ) -> Result<(), SparseError> {
+        self.in_single = false;
+        let n = col_ptr.len() - 1;
+        if self.l.is_empty() {
+            self.l = zeroed_with_huge_pages(self.symbolic.len_val());
+        }
+        // SAFETY of the view: the pattern was built sorted, in bounds, without duplicates.
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, col_ptr, None, row_idx);
+        let a = SparseColMatRef::new(sym, a);
+        supernodal::factorize_supernodal_numeric_llt(
+            &mut self.l,
+            a,
+            LltRegularization::default(),
+            &self.symbolic,
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+            Spec::<LltParams, f64>::default(),
+        )
+        .map(|_| ())
+        .map_err(|_| SparseError::NotPositiveDefinite)
+    }
+
+    /// `x ← (A)⁻¹ x` for the `ncols` columns of `x`, with `a` the lower CSC of the matrix
+    /// last factorised. With the single-precision factor, iterative refinement in double
+    /// precision: x ← x + L⁻ᵀL⁻¹(b − Ax) until the residual is at `tolerance` (or rounding
+    /// level); if it does not contract, the double-precision factor is made and used
+    /// instead.
+    fn solve_in_place(
+        &mut self,
+        col_ptr: &[usize],
+        row_idx: &[usize],
+        a: &[f64],
+        tolerance: f64,
+        x: &mut [f64],
+        ncols: usize,
+    ) {
+        let n = col_ptr.len() - 1;
+        if self.in_single {
+            if self.refine(col_ptr, row_idx, a, tolerance, x, ncols) {
+                return;
+            }
+            self.single = None;
+            x.copy_from_slice(&self.refine_b[..n * ncols]);
+            if self.factor_double(col_ptr, row_idx, a).is_err() {
+                // The refinement already failed on this matrix, and so does the double
+                // factorisation: hand LM a non-finite step, which it rejects.
+                x.fill(f64::NAN);
+                return;
+            }
+        }
+        let x = MatMut::from_column_major_slice_mut(x, n, ncols);
+        supernodal::SupernodalLltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
+            Conj::No,
+            x,
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+        );
+    }
+
+    /// Iterative refinement with the single-precision factor (`tolerance`, `REFINE_STEPS`);
+    /// false if it does not converge.
+    fn refine(
+        &mut self,
+        col_ptr: &[usize],
+        row_idx: &[usize],
+        a: &[f64],
+        tolerance: f64,
+        x: &mut [f64],
+        ncols: usize,
+    ) -> bool {
+        let n = col_ptr.len() - 1;
+        let Some(single) = &mut self.single else {
+            return false;
+        };
+        let (b, r) = (
+            &mut self.refine_b[..n * ncols],
+            &mut self.refine_r[..n * ncols],
+        );
+        b.copy_from_slice(x);
+        single.solve(&self.symbolic, x, ncols);
+        // ‖A‖_F of the symmetric matrix from its lower triangle.
+        let mut a_frob2 = 0.0;
+        for c in 0..n {
+            for k in col_ptr[c]..col_ptr[c + 1] {
+                let v = a[k] * a[k];
+                a_frob2 += if row_idx[k] == c { v } else { 2.0 * v };
+            }
+        }
+        let floor = (n as f64).sqrt() * f64::EPSILON * a_frob2.sqrt();
+        for col in 0..ncols {
+            let (bc, rc, xc) = (
+                &b[col * n..(col + 1) * n],
+                &mut r[col * n..(col + 1) * n],
+                &mut x[col * n..(col + 1) * n],
+            );
+            let bnorm = bc.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let mut converged = false;
+            let mut previous = f64::INFINITY;
+            for _ in 0..=REFINE_STEPS {
+                symmetric_residual(col_ptr, row_idx, a, bc, xc, rc);
+                let rnorm = rc.iter().map(|v| v * v).sum::<f64>().sqrt();
+                let xnorm = xc.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if !(rnorm.is_finite() && xnorm.is_finite()) || rnorm > 0.5 * previous {
+                    return false;
+                }
+                if rnorm <= (tolerance * bnorm).max(floor * xnorm) {
+                    converged = true;
+                    break;
+                }
+                previous = rnorm;
+                single.solve(&self.symbolic, rc, 1);
+                for (xi, ri) in xc.iter_mut().zip(rc.iter()) {
+                    *xi += ri;
+                }
+            }
+            if !converged {
+                return false;
+            }
+        }
+        true
     }
 }
 
@@ -972,10 +1134,10 @@ mod tests {
         // Well conditioned: the single-precision factor plus refinement.
         let (mut s, dense) = chain_system(60, 0.5, true);
         s.factor(|_| 0.0).unwrap();
-        assert!(s.in_single);
+        assert!(s.supernodal().in_single);
         let mut x = vec![[0.0; 3]; 60];
         s.solve(1, &mut [&mut x]);
-        assert!(s.in_single, "the refinement converged");
+        assert!(s.supernodal().in_single, "the refinement converged");
         let r = residual(&dense, &x);
         assert!(r < 1e-9, "backward error {r}");
         // The same system in double precision: a smaller residual, but the same solution
@@ -984,7 +1146,7 @@ mod tests {
         d.factor(|_| 0.0).unwrap();
         let mut y = vec![[0.0; 3]; 60];
         d.solve(1, &mut [&mut y]);
-        assert!(!d.in_single && residual(&dense, &y) < 1e-15);
+        assert!(residual(&dense, &y) < 1e-15);
     }
 
     #[test]
@@ -997,7 +1159,7 @@ mod tests {
         s.factor(|_| 0.0).unwrap();
         let mut x = vec![[0.0; 3]; 60];
         s.solve(1, &mut [&mut x]);
-        assert!(!s.in_single && s.single.is_none());
+        assert!(!s.supernodal().in_single && s.supernodal().single.is_none());
         assert!(
             residual(&dense, &x) < 1e-9,
             "residual {}",
@@ -1005,8 +1167,156 @@ mod tests {
         );
         s.factor(|_| 0.0).unwrap();
         assert!(
-            !s.in_single,
+            !s.supernodal().in_single,
             "a failed single-precision factor is not tried again"
         );
+    }
+
+    /// A random block system: a chain (trajectory) plus random loop closures over `nb`
+    /// variables, every edge's block `−JᵀJ`-like (random), each diagonal block the sum of
+    /// its edges' plus a shift: symmetric positive definite. Returns the system (blocked or
+    /// faer's factorisation) with `ncols` right-hand sides, the dense matrix and the
+    /// right-hand sides (variable order, scalar).
+    fn random_system<const B: usize>(
+        nb: usize,
+        loops: usize,
+        seed: u64,
+        blocked: bool,
+        ncols: usize,
+    ) -> (BlockSystem<B>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let mut rng = crate::rng::Rng::new(seed);
+        let mut pairs: Vec<(usize, usize)> = (1..nb).map(|v| (v - 1, v)).collect();
+        for _ in 0..loops {
+            let (a, b) = (rng.below(nb), rng.below(nb));
+            if a != b {
+                pairs.push((a, b));
+            }
+        }
+        let (pattern, slots) = BlockPattern::new(nb, &pairs).unwrap();
+        let mut s =
+            BlockSystem::<B>::with_factorization(pattern, ncols, usize::MAX, blocked).unwrap();
+        let n = B * nb;
+        let mut dense = vec![vec![0.0; n]; n];
+        s.clear();
+        for (k, &(a, b)) in pairs.iter().enumerate() {
+            let mut m = [[0.0; B]; B];
+            for row in &mut m {
+                for v in row.iter_mut() {
+                    *v = rng.normal();
+                }
+            }
+            s.add_off_diagonal(slots[k], a, b, &m);
+            // Gershgorin: the diagonal blocks below dominate every off-diagonal row sum.
+            for r in 0..B {
+                for c in 0..B {
+                    dense[B * a + r][B * b + c] += m[r][c];
+                    dense[B * b + c][B * a + r] += m[r][c];
+                }
+            }
+        }
+        for v in 0..nb {
+            let row_sum = |r: usize| -> f64 { (0..n).map(|c| dense[B * v + r][c].abs()).sum() };
+            let mut m = [[0.0; B]; B];
+            for r in 0..B {
+                m[r][r] = row_sum(r) + 0.5 + rng.uniform();
+            }
+            s.add_diagonal(v, &m);
+            for r in 0..B {
+                dense[B * v + r][B * v + r] += m[r][r];
+            }
+        }
+        let mut rhs = vec![vec![0.0; n]; ncols];
+        for (col, b) in rhs.iter_mut().enumerate() {
+            for v in 0..nb {
+                let mut g = [0.0; B];
+                for r in 0..B {
+                    g[r] = rng.normal();
+                    b[B * v + r] = g[r];
+                }
+                s.add_rhs(v, col, &g);
+            }
+        }
+        (s, dense, rhs)
+    }
+
+    /// Textbook dense Cholesky solve (the reference).
+    fn dense_solve(a: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
+        let n = a.len();
+        let mut l = vec![vec![0.0; n]; n];
+        for j in 0..n {
+            let d = a[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
+            l[j][j] = d.sqrt();
+            for i in j + 1..n {
+                l[i][j] = (a[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / l[j][j];
+            }
+        }
+        let mut y = b.to_vec();
+        for i in 0..n {
+            y[i] = (y[i] - (0..i).map(|k| l[i][k] * y[k]).sum::<f64>()) / l[i][i];
+        }
+        for i in (0..n).rev() {
+            y[i] = (y[i] - (i + 1..n).map(|k| l[k][i] * y[k]).sum::<f64>()) / l[i][i];
+        }
+        y
+    }
+
+    fn check_against_dense<const B: usize>(nb: usize, loops: usize, seed: u64) {
+        for blocked in [true, false] {
+            let (mut s, dense, rhs) = random_system::<B>(nb, loops, seed, blocked, 2);
+            s.factor(|_| 0.0).unwrap();
+            let mut x0 = vec![[0.0; B]; nb];
+            let mut x1 = vec![[0.0; B]; nb];
+            s.solve(2, &mut [&mut x0, &mut x1]);
+            for (x, b) in [x0, x1].iter().zip(&rhs) {
+                let want = dense_solve(&dense, b);
+                let scale = want.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                let err = x
+                    .iter()
+                    .flatten()
+                    .zip(&want)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    err <= 1e-12 * scale,
+                    "B = {B}, nb = {nb}, blocked = {blocked}: error {err:e} (scale {scale:e})"
+                );
+            }
+        }
+    }
+
+    /// Both factorisations against a dense Cholesky, on chains with random loop closures
+    /// (sparse to nearly dense factors, every block size the solvers use).
+    #[test]
+    fn factorisations_agree_with_dense_cholesky() {
+        for (seed, (nb, loops)) in [(3, 0), (40, 8), (90, 30), (70, 300), (150, 60)]
+            .into_iter()
+            .enumerate()
+        {
+            let seed = seed as u64;
+            check_against_dense::<1>(nb, loops, seed);
+            check_against_dense::<2>(nb, loops, seed);
+            check_against_dense::<3>(nb, loops, seed);
+            check_against_dense::<6>(nb, loops, seed);
+        }
+    }
+
+    /// An indefinite or non-finite matrix is refused, not factorised into NaNs.
+    #[test]
+    fn blocked_factorisation_refuses_indefinite_and_non_finite_matrices() {
+        let (mut s, _, _) = random_system::<3>(50, 20, 7, true, 1);
+        assert_eq!(
+            s.factor(|d| -2.0 * d),
+            Err(SparseError::NotPositiveDefinite)
+        );
+        let (mut s, _, _) = random_system::<3>(50, 20, 7, true, 1);
+        s.add_diagonal(
+            17,
+            &[[f64::NAN, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        );
+        assert_eq!(s.factor(|_| 0.0), Err(SparseError::NotPositiveDefinite));
+        // A damping that restores definiteness: factorises again.
+        let (mut s, _, _) = random_system::<3>(50, 20, 7, true, 1);
+        assert!(s.factor(|d| -2.0 * d).is_err());
+        assert!(s.factor(|_| 0.0).is_ok());
     }
 }
