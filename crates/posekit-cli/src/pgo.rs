@@ -142,7 +142,7 @@ pub struct PgoArgs {
 pub enum LinearArg {
     /// Direct below the memory budget, iterative above it.
     Auto,
-    /// Sparse Cholesky (faer, supernodal), whatever its size.
+    /// Sparse supernodal Cholesky (posekit's for small supernodes, faer's for large), whatever its size.
     Direct,
     /// Preconditioned conjugate gradients.
     Iterative,

@@ -493,6 +493,9 @@ pub(crate) struct BlockCholesky<const B: usize> {
     gathered: Vec<f64>,
     /// Whether the AVX2 + FMA variants of the kernels run on this CPU.
     fused: bool,
+    /// Whether `values` holds the factor of the last matrix (the last factorisation
+    /// succeeded).
+    factored: bool,
 }
 
 impl<const B: usize> BlockCholesky<B> {
@@ -532,8 +535,14 @@ impl<const B: usize> BlockCholesky<B> {
             cursor: vec![0; ns],
             gathered: vec![0.0; max_below],
             fused: fused_available(),
+            factored: false,
             symbolic,
         }
+    }
+
+    /// Whether the last factorisation succeeded.
+    pub(crate) fn is_factored(&self) -> bool {
+        self.factored
     }
 
     /// The number of values of the factor.
@@ -558,6 +567,7 @@ impl<const B: usize> BlockCholesky<B> {
         row_idx: &[usize],
         a: &[f64],
     ) -> Result<(), SparseError> {
+        self.factored = false;
         #[cfg(target_arch = "x86_64")]
         if self.fused {
             #[target_feature(enable = "avx2,fma")]
@@ -570,9 +580,14 @@ impl<const B: usize> BlockCholesky<B> {
                 f.factor_with::<Fused>(col_ptr, row_idx, a)
             }
             // SAFETY: the CPU has AVX2 and FMA (`fused_available`).
-            return unsafe { fused(self, col_ptr, row_idx, a) };
+            unsafe { fused(self, col_ptr, row_idx, a) }?;
+        } else {
+            self.factor_with::<Plain>(col_ptr, row_idx, a)?;
         }
-        self.factor_with::<Plain>(col_ptr, row_idx, a)
+        #[cfg(not(target_arch = "x86_64"))]
+        self.factor_with::<Plain>(col_ptr, row_idx, a)?;
+        self.factored = true;
+        Ok(())
     }
 
     #[inline(always)]

@@ -1,4 +1,4 @@
-//! The linear solve of each (damped) system: faer's supernodal Cholesky when its factor fits
+//! The linear solve of each (damped) system: a sparse Cholesky (`sparse.rs`) when its factor fits
 //! the memory budget, else preconditioned conjugate gradients (`pcg.rs`).
 //!
 //! The choice is made from the block factor's column counts, which the fill-reducing
@@ -17,7 +17,8 @@ pub enum LinearSolver {
     /// [`Options::factor_memory_budget`]: crate::Options::factor_memory_budget
     #[default]
     Auto,
-    /// Sparse Cholesky (faer's supernodal), whatever its size.
+    /// Sparse supernodal Cholesky (posekit's blocked one where supernodes are small, faer's
+    /// where they are large), whatever its size.
     Direct,
     /// Preconditioned conjugate gradients with a subgraph preconditioner whose factor fits
     /// the budget (block Jacobi if not even a spanning tree's does).
@@ -144,6 +145,16 @@ impl<const B: usize> LinearSystem<B> {
         match self {
             Self::Direct(s) => s.factor(damping),
             Self::Iterative(s) => s.factor(damping),
+        }
+    }
+
+    /// A chord step: `(H' + D')⁻¹ rhs` (column 0) with the previous factorisation, kept
+    /// from before `H` was assembled again, into `out[v]`; `false` where there is none
+    /// (the iterative solver keeps no factor of `H`).
+    pub(crate) fn solve_with_previous_factor(&mut self, out: &mut [[f64; B]]) -> bool {
+        match self {
+            Self::Direct(s) => s.solve_with_previous_factor(out),
+            Self::Iterative(_) => false,
         }
     }
 

@@ -35,7 +35,7 @@
 //! The normal equations `H = Σ Jᵀ Ω J`, `g = Σ Jᵀ Ω e` are assembled block by block straight
 //! into the value array of the factorisation (see `sparse.rs`), damped as
 //! `H + λ·diag(H)` (Marquardt's scaling, diagonal clamped to [1e-6, 1e32] as Ceres does),
-//! and solved by faer's supernodal Cholesky. The gain ratio ρ = actual / predicted decrease
+//! and solved by a supernodal Cholesky (`sparse.rs`). The gain ratio ρ = actual / predicted decrease
 //! accepts the step when ρ > 0 and updates λ as Nielsen's rule does
 //! (λ ← λ·max(⅓, 1 − (2ρ − 1)³) on success, λ ← λν, ν ← 2ν on failure). Robust kernels
 //! weigh each edge by ρ'(s) (IRLS).
@@ -117,7 +117,12 @@ pub struct Options {
     pub max_iterations: usize,
     /// Stop when an accepted step decreases the cost by less than this fraction (default
     /// 1e-8: by then LM converges fast enough that the remaining gap to the local minimum is
-    /// far below 1e-6 relative on the benchmark files; GTSAM's default is 1e-5).
+    /// far below 1e-6 relative on the benchmark files; GTSAM's default is 1e-5). The last
+    /// stage also stops after a *chord step*: once steps are small, the next one is first
+    /// solved with the previous factorisation, and if its predicted decrease is below this
+    /// fraction it is taken (when it lowers the cost) instead of factorising once more only
+    /// to confirm convergence (on 36 noisy synthetic graphs the final costs moved by at
+    /// most 8e-8 relative).
     pub relative_tolerance: f64,
     /// The relative tolerance of the continuation stage (default 1e-3: its result only has
     /// to be in the basin of the final objective's minimiser).
@@ -232,7 +237,8 @@ impl Options {
 /// Why a stage stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Termination {
-    /// An accepted step decreased the cost by less than the relative tolerance.
+    /// An accepted step decreased the cost by less than the relative tolerance, or a chord
+    /// step predicted and made such a decrease (see [`Options::relative_tolerance`]).
     RelativeDecrease,
     /// The step's norm fell below [`Options::step_tolerance`].
     StepNorm,
@@ -674,7 +680,9 @@ fn run<G: Group<N>, const N: usize>(
     }
     let mut stages = Vec::new();
     let mut lm = Lm::<G, N>::new(&problem, &structure);
-    for (k, (objective, tol, initial_lambda)) in options.stages().into_iter().enumerate() {
+    let stage_list = options.stages();
+    let last = stage_list.len() - 1;
+    for (k, (objective, tol, initial_lambda)) in stage_list.into_iter().enumerate() {
         let report = lm.minimize(
             &mut system,
             &mut poses,
@@ -683,6 +691,7 @@ fn run<G: Group<N>, const N: usize>(
                 objective,
                 relative_tolerance: tol,
                 initial_lambda,
+                chord_steps: k == last,
                 options,
                 start: t0,
             },
@@ -720,11 +729,24 @@ fn run<G: Group<N>, const N: usize>(
     })
 }
 
+/// After an accepted step that decreased the cost by at most this · √tolerance (relative),
+/// LM first solves for the next step with the previous factorisation (H has changed
+/// little: a chord, or simplified Newton, step). If that step's predicted decrease is
+/// below the tolerance — which quadratic convergence makes likely — it is taken, and the
+/// stage ends without the factorisation a full iteration would need only to confirm
+/// convergence (sphere2500: one of six factorisations); otherwise LM goes on as usual.
+const CHORD_TRIGGER: f64 = 3.0;
+
 struct StageParams<'a> {
     index: usize,
     objective: Objective,
     relative_tolerance: f64,
     initial_lambda: f64,
+    /// Whether the stage may end on a chord step ([`CHORD_TRIGGER`]): the last stage only.
+    /// A continuation stage's end point decides the basin the last stage converges in, so
+    /// it keeps the plain rule (measured: ending it on a chord step moved one of 36 noisy
+    /// synthetic graphs to a 2.4 % worse minimum).
+    chord_steps: bool,
     options: &'a Options,
     start: Instant,
 }
@@ -948,6 +970,59 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                     break;
                 }
                 self.linearize(system, poses, objective, kernel);
+                // Converging fast: the previous factor may show that the next step is
+                // below the tolerance, and take it without a factorisation.
+                if !gn
+                    && stage.chord_steps
+                    && rel <= CHORD_TRIGGER * stage.relative_tolerance.sqrt()
+                    && iteration < options.max_iterations
+                    && system.solve_with_previous_factor(&mut self.step)
+                {
+                    let bd: f64 = self
+                        .step
+                        .iter()
+                        .zip(&self.rhs)
+                        .map(|(s, r)| s.iter().zip(r).map(|(a, b)| a * b).sum::<f64>())
+                        .sum();
+                    let predicted = 0.5 * bd / half;
+                    if (0.0..=stage.relative_tolerance * f).contains(&predicted) {
+                        iteration += 1;
+                        for (k, &v) in free.iter().enumerate() {
+                            self.candidate[v] = poses[v].retract(&self.step[k]);
+                        }
+                        let f_new = problem.cost(&self.candidate, objective, kernel);
+                        let accept = f_new.is_finite() && f_new <= f;
+                        let step_norm = self
+                            .step
+                            .iter()
+                            .flatten()
+                            .map(|v| v * v)
+                            .sum::<f64>()
+                            .sqrt();
+                        callback(&IterationReport {
+                            stage: stage.index,
+                            objective,
+                            iteration,
+                            cost: if accept { f_new } else { f },
+                            candidate_cost: f_new,
+                            step_norm,
+                            lambda: lam,
+                            accepted: accept,
+                            linear_iterations: 0,
+                            elapsed: stage.start.elapsed(),
+                        });
+                        if accept {
+                            core::mem::swap(poses, &mut self.candidate);
+                            report.accepted += 1;
+                            f = f_new;
+                            termination = Termination::RelativeDecrease;
+                            break;
+                        }
+                        for &v in free {
+                            self.candidate[v] = poses[v];
+                        }
+                    }
+                }
             } else {
                 if gn {
                     termination = Termination::CostIncreased;

@@ -462,6 +462,8 @@ struct SupernodalFactor {
     single: Option<SingleFactor>,
     /// Whether the last factorisation is the single-precision one.
     in_single: bool,
+    /// Whether the last factorisation succeeded (single or double).
+    factored: bool,
     /// The right-hand side and the residual of the refinement.
     refine_b: Vec<f64>,
     refine_r: Vec<f64>,
@@ -720,6 +722,36 @@ impl<const B: usize> BlockSystem<B> {
         }
     }
 
+    /// Solves `(H' + D') x = rhs` for the assembled right-hand side (column 0) with the
+    /// factor of the *previous* matrix `H' + D'`, assembled again since (a chord step:
+    /// no factorisation, and no refinement against the new `H`); `out[v]` receives the
+    /// block of variable `v`. `false` if there is no such factor (none yet, or the last
+    /// attempt failed).
+    pub(crate) fn solve_with_previous_factor(&mut self, out: &mut [[f64; B]]) -> bool {
+        let n = self.dim();
+        if n == 0 || self.damped {
+            return false;
+        }
+        self.x[..n].copy_from_slice(&self.rhs[..n]);
+        let x = &mut self.x[..n];
+        let solved = match &mut self.factor {
+            Factorization::Blocked(c) => {
+                c.is_factored() && {
+                    c.solve_in_place(x, 1);
+                    true
+                }
+            }
+            Factorization::Supernodal(f) => f.solve_unrefined(x),
+        };
+        if solved {
+            for (v, block) in out.iter_mut().enumerate().take(self.pattern.nb) {
+                let base = self.pattern.pos[v] * B;
+                block.copy_from_slice(&self.x[base..base + B]);
+            }
+        }
+        solved
+    }
+
     /// Solves `(H + D) x = rhs` with the last factorisation for the `ncols` right-hand sides
     /// `rhs` (column `c` is `rhs[c·nb..(c + 1)·nb]`, blocks in variable order) into `out`
     /// (same layout); the assembled right-hand side is not used.
@@ -857,6 +889,7 @@ impl SupernodalFactor {
             mem,
             single,
             in_single: false,
+            factored: false,
             refine_b: vec![0.0; refine],
             refine_r: vec![0.0; refine],
         })
@@ -872,6 +905,7 @@ impl SupernodalFactor {
         if let Some(single) = &mut self.single {
             if single.factor(col_ptr, row_idx, a, &self.symbolic) {
                 self.in_single = true;
+                self.factored = true;
                 return Ok(());
             }
             // Not positive definite in single precision: double from now on (and the
@@ -889,6 +923,7 @@ impl SupernodalFactor {
         a: &[f64],
     ) -> Result<(), SparseError> {
         self.in_single = false;
+        self.factored = false;
         let n = col_ptr.len() - 1;
         if self.l.is_empty() {
             self.l = zeroed_with_huge_pages(self.symbolic.len_val());
@@ -905,8 +940,32 @@ impl SupernodalFactor {
             MemStack::new(&mut self.mem),
             Spec::<LltParams, f64>::default(),
         )
-        .map(|_| ())
-        .map_err(|_| SparseError::NotPositiveDefinite)
+        .map_err(|_| SparseError::NotPositiveDefinite)?;
+        self.factored = true;
+        Ok(())
+    }
+
+    /// `x ← (L Lᵀ)⁻¹ x` with the last factor as it is (single or double precision, no
+    /// refinement); false if there is none.
+    fn solve_unrefined(&mut self, x: &mut [f64]) -> bool {
+        if !self.factored {
+            return false;
+        }
+        if self.in_single {
+            if let Some(single) = &mut self.single {
+                single.solve(&self.symbolic, x, 1);
+                return true;
+            }
+        }
+        let n = x.len();
+        let x = MatMut::from_column_major_slice_mut(x, n, 1);
+        supernodal::SupernodalLltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
+            Conj::No,
+            x,
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+        );
+        true
     }
 
     /// `x ← (A)⁻¹ x` for the `ncols` columns of `x`, with `a` the lower CSC of the matrix
@@ -1318,5 +1377,42 @@ mod tests {
         let (mut s, _, _) = random_system::<3>(50, 20, 7, true, 1);
         assert!(s.factor(|d| -2.0 * d).is_err());
         assert!(s.factor(|_| 0.0).is_ok());
+    }
+
+    /// The chord solve uses the factor of the matrix before the last assembly, and only a
+    /// factor that exists.
+    #[test]
+    fn chord_solves_use_the_previous_factor() {
+        for blocked in [true, false] {
+            let (mut s, dense, rhs) = random_system::<3>(40, 15, 11, blocked, 1);
+            let mut x = vec![[0.0; 3]; 40];
+            assert!(!s.solve_with_previous_factor(&mut x), "no factor yet");
+            s.factor(|_| 0.0).unwrap();
+            // Assemble another matrix (every diagonal doubled) with the same right-hand side.
+            s.clear();
+            let (_, dense2, _) = random_system::<3>(40, 15, 11, blocked, 1);
+            for v in 0..40 {
+                let mut m = [[0.0; 3]; 3];
+                for r in 0..3 {
+                    m[r][r] = 2.0 * dense2[3 * v + r][3 * v + r];
+                    let g = [rhs[0][3 * v], rhs[0][3 * v + 1], rhs[0][3 * v + 2]];
+                    s.add_rhs(v, 0, &if r == 0 { g } else { [0.0; 3] });
+                }
+                s.add_diagonal(v, &m);
+            }
+            assert!(s.solve_with_previous_factor(&mut x));
+            let want = dense_solve(&dense, &rhs[0]);
+            let scale = want.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            for (a, b) in x.iter().flatten().zip(&want) {
+                assert!(
+                    (a - b).abs() <= 1e-12 * scale,
+                    "blocked = {blocked}: {a} vs {b}"
+                );
+            }
+            // After a failed factorisation there is nothing to reuse.
+            assert!(s.factor(|d| -3.0 * d).is_err());
+            s.clear();
+            assert!(!s.solve_with_previous_factor(&mut x));
+        }
     }
 }
