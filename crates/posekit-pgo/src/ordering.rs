@@ -9,7 +9,8 @@
 //! from a pseudo-peripheral vertex, the level that splits the vertices most evenly among the
 //! few smallest near the middle, trimmed to its vertices that touch both sides. Parts below
 //! [`LEAF`] vertices are ordered by AMD. Which of the two orderings is used is decided by
-//! counting the factor's flops for both (a cheap symbolic pass), see
+//! counting the factor's flops for both (a cheap symbolic pass; nested dissection is only
+//! tried where AMD's factor is dense per vertex, as on meshes), see
 //! [`crate::sparse::BlockPattern::new`].
 
 // Matrix code indexes rows and columns: range loops say what they do.

@@ -189,6 +189,10 @@ fn lower_pattern(nb: usize, pairs: &[(usize, usize)], pos: &[usize]) -> (Vec<usi
     (out_ptr, brow)
 }
 
+/// AMD's factor must need more than this many block flops (Σ c²) per vertex for nested
+/// dissection to be tried.
+const ND_MIN_FLOPS_PER_VERTEX: f64 = 200.0;
+
 /// The elimination position of every block variable: AMD or nested dissection on the block
 /// graph, whichever needs fewer flops (estimated from the column counts of the factor); with
 /// the factor's Σ block column counts for that order.
@@ -201,22 +205,26 @@ fn fill_reducing_order(
     }
     let g = ordering::Graph::new(nb, pairs);
     let amd = ordering::amd(&g).ok_or(SparseError::Resources)?;
-    let mut candidates = vec![amd];
-    if nb > 400 {
-        candidates.push(ordering::nested_dissection(&g).ok_or(SparseError::Resources)?);
-    }
-    let mut best: Option<(f64, f64, Vec<usize>)> = None;
-    for order in candidates {
+    let positions = |order: &[usize]| {
         let mut pos = vec![0usize; nb];
         for (k, &v) in order.iter().enumerate() {
             pos[v] = k;
         }
-        let (flops, blocks) = factor_flops(&g, &pos)?;
-        if best.as_ref().is_none_or(|(f, _, _)| flops < *f) {
-            best = Some((flops, blocks, pos));
+        pos
+    };
+    let pos = positions(&amd);
+    let (flops, blocks) = factor_flops(&g, &pos)?;
+    // Nested dissection pays off on mesh-like graphs, whose AMD factors are dense per
+    // vertex (sphere2500: 749 block flops per vertex, torus3D 1268; ND saves 20 % and 9 %);
+    // on trajectories with few loop closures (the 2D sets: 10–73) it needs more.
+    if nb > 400 && flops > ND_MIN_FLOPS_PER_VERTEX * nb as f64 {
+        let nd = positions(&ordering::nested_dissection(&g).ok_or(SparseError::Resources)?);
+        let (nd_flops, nd_blocks) = factor_flops(&g, &nd)?;
+        if nd_flops < flops {
+            return Ok((nd, nd_blocks));
         }
     }
-    Ok(best.map(|(_, b, p)| (p, b)).unwrap_or_default())
+    Ok((pos, blocks))
 }
 
 /// (Σ c_j², Σ c_j) over the columns of the block factor for the elimination positions `pos`.
