@@ -334,9 +334,11 @@ pub struct StageReport {
 /// Wall time per phase.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {
-    /// Checks, information repair, κ/τ, gauge, AMD ordering and symbolic factorisation.
+    /// Checks, information repair, κ/τ, gauge, fill-reducing ordering.
     pub setup: Duration,
-    /// The initialisation.
+    /// The initialisation, and the construction of the stages' linear system (symbolic
+    /// factorisation, buffers), which runs beside it on a second thread where memory
+    /// allows.
     pub initialization: Duration,
     /// All stages.
     pub optimization: Duration,
@@ -659,17 +661,36 @@ fn run<G: Group<N>, const N: usize>(
         .iter()
         .map(|v| v.initial.as_ref().map(G::from_pose))
         .collect();
-    let mut poses = initialize(
-        &problem,
-        &structure,
-        &ids,
-        &given,
-        options.initialization,
-        linear,
-    )?;
-    let t_init_end = t0.elapsed();
-    // The stages' system after the initialisation's: their memory is never held at once.
-    let mut system = LinearSystem::<N>::new(&structure.pattern, 1, linear, PcgTolerance::STEP)?;
+    // The stages' system (its symbolic analysis, its buffers) does not depend on the
+    // initialisation: built on a second thread meanwhile where both fit in memory at once
+    // with room to spare; else after it, so that the two are never held together.
+    let new_system = || LinearSystem::<N>::new(&structure.pattern, 1, linear, PcgTolerance::STEP);
+    let factor_bytes = structure.pattern.estimated_factor_bytes(N);
+    let concurrent = (CONCURRENT_SETUP_MIN_BYTES..=CONCURRENT_SETUP_MAX_BYTES)
+        .contains(&factor_bytes)
+        && std::thread::available_parallelism().is_ok_and(|n| n.get() > 1);
+    let (poses, system) = std::thread::scope(|scope| {
+        let builder = concurrent.then(|| scope.spawn(new_system));
+        let poses = initialize(
+            &problem,
+            &structure,
+            &ids,
+            &given,
+            options.initialization,
+            linear,
+        );
+        let system = builder.map(|handle| {
+            handle
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+        });
+        (poses, system)
+    });
+    let mut poses = poses?;
+    let mut system = match system {
+        Some(built) => built?,
+        None => new_system()?,
+    };
     let t_init = t0.elapsed();
 
     let initial_cost = problem.evaluate(&poses, options.objective);
@@ -718,8 +739,8 @@ fn run<G: Group<N>, const N: usize>(
             .map_or(Termination::Trivial, |s| s.termination),
         stages,
         timings: Timings {
-            setup: t_setup + (t_init - t_init_end),
-            initialization: t_init_end - t_setup,
+            setup: t_setup,
+            initialization: t_init - t_setup,
             optimization: t_opt - t_init,
             total,
         },
@@ -728,6 +749,18 @@ fn run<G: Group<N>, const N: usize>(
         linear_solver: system.kind(),
     })
 }
+
+/// From this many bytes of estimated factor up to [`CONCURRENT_SETUP_MAX_BYTES`], the
+/// stages' linear system is built on a second thread while the initialisation runs: there
+/// its scalar symbolic analysis (faer's) takes milliseconds and disappears behind the
+/// chordal initialisation (min of 7 interleaved runs: torus3D 1.11×, parking-garage 1.06×,
+/// sphere2500 1.04× faster). Smaller systems (the 2D sets, smallGrid3D) are built in well
+/// under a millisecond by the blocked factorisation's shared block symbolic, and a second
+/// thread only competes for the memory system (measured 0.94–1.01×) …
+const CONCURRENT_SETUP_MIN_BYTES: f64 = 4e6;
+/// … and above this, one after the other, so that the 10⁶-pose runs never hold both
+/// systems.
+const CONCURRENT_SETUP_MAX_BYTES: f64 = 256e6;
 
 /// After an accepted step that decreased the cost by at most this · √tolerance (relative),
 /// LM first solves for the next step with the previous factorisation (H has changed
