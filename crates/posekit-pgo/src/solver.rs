@@ -125,7 +125,9 @@ pub struct Options {
     /// most 8e-8 relative).
     pub relative_tolerance: f64,
     /// The relative tolerance of the continuation stage (default 1e-3: its result only has
-    /// to be in the basin of the final objective's minimiser).
+    /// to be in the basin of the final objective's minimiser). It ends on a chord step (see
+    /// [`Options::relative_tolerance`]) only if that step predicts at most 1e-6 relative —
+    /// where it ends anyway.
     pub continuation_tolerance: f64,
     /// Stop when the step's Euclidean norm (in tangent coordinates) is below this (default
     /// 1e-12).
@@ -712,7 +714,11 @@ fn run<G: Group<N>, const N: usize>(
                 objective,
                 relative_tolerance: tol,
                 initial_lambda,
-                chord_steps: k == last,
+                chord_tolerance: if k == last {
+                    tol
+                } else {
+                    tol.min(CHORD_CONTINUATION_TOLERANCE)
+                },
                 options,
                 start: t0,
             },
@@ -765,21 +771,29 @@ const CONCURRENT_SETUP_MAX_BYTES: f64 = 256e6;
 /// After an accepted step that decreased the cost by at most this · √tolerance (relative),
 /// LM first solves for the next step with the previous factorisation (H has changed
 /// little: a chord, or simplified Newton, step). If that step's predicted decrease is
-/// below the tolerance — which quadratic convergence makes likely — it is taken, and the
-/// stage ends without the factorisation a full iteration would need only to confirm
-/// convergence (sphere2500: one of six factorisations); otherwise LM goes on as usual.
+/// below the stage's chord tolerance — which quadratic convergence makes likely — it is
+/// taken, and the stage ends without the factorisation a full iteration would need only to
+/// confirm convergence (sphere2500: two of six factorisations); otherwise LM goes on as
+/// usual.
 const CHORD_TRIGGER: f64 = 3.0;
+
+/// A continuation stage's end point decides the basin the last stage converges in: it ends
+/// on a chord step only where that step is as good as the full iteration's (predicted
+/// decrease ≤ 1e-6 relative, far below its 1e-3 tolerance), so that it ends where it
+/// would have ended anyway. Measured on 36 noisy synthetic graphs (σ_R = 0.4, 3D and
+/// 2D): with its own tolerance (1e-3) one of them went to a 2.4 % worse minimum; with
+/// this, every final cost is within 8e-8 of the plain rule's.
+const CHORD_CONTINUATION_TOLERANCE: f64 = 1e-6;
 
 struct StageParams<'a> {
     index: usize,
     objective: Objective,
     relative_tolerance: f64,
     initial_lambda: f64,
-    /// Whether the stage may end on a chord step ([`CHORD_TRIGGER`]): the last stage only.
-    /// A continuation stage's end point decides the basin the last stage converges in, so
-    /// it keeps the plain rule (measured: ending it on a chord step moved one of 36 noisy
-    /// synthetic graphs to a 2.4 % worse minimum).
-    chord_steps: bool,
+    /// The stage ends on a chord step ([`CHORD_TRIGGER`]) whose predicted relative decrease
+    /// is at most this: the relative tolerance in the last stage, at most
+    /// [`CHORD_CONTINUATION_TOLERANCE`] in a continuation stage.
+    chord_tolerance: f64,
     options: &'a Options,
     start: Instant,
 }
@@ -1006,7 +1020,6 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                 // Converging fast: the previous factor may show that the next step is
                 // below the tolerance, and take it without a factorisation.
                 if !gn
-                    && stage.chord_steps
                     && rel <= CHORD_TRIGGER * stage.relative_tolerance.sqrt()
                     && iteration < options.max_iterations
                     && system.solve_with_previous_factor(&mut self.step)
@@ -1018,7 +1031,7 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                         .map(|(s, r)| s.iter().zip(r).map(|(a, b)| a * b).sum::<f64>())
                         .sum();
                     let predicted = 0.5 * bd / half;
-                    if (0.0..=stage.relative_tolerance * f).contains(&predicted) {
+                    if (0.0..=stage.chord_tolerance * f).contains(&predicted) {
                         iteration += 1;
                         for (k, &v) in free.iter().enumerate() {
                             self.candidate[v] = poses[v].retract(&self.step[k]);
