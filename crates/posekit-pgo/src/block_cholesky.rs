@@ -324,6 +324,7 @@ const PANEL_COLUMNS: usize = 8;
 #[inline(always)]
 fn factor_panel<A: Madd, const B: usize>(
     panel: &mut [f64],
+    inv_diag: &mut [f64],
     w: usize,
     ld: usize,
 ) -> Result<(), SparseError> {
@@ -352,6 +353,7 @@ fn factor_panel<A: Madd, const B: usize>(
             let diag = pivot.sqrt();
             col[0] = diag;
             let inv = 1.0 / diag;
+            inv_diag[j] = inv;
             for x in &mut col[1..] {
                 *x *= inv;
             }
@@ -472,6 +474,28 @@ fn tile<A: Madd, const R: usize, const C: usize>(
     R
 }
 
+/// `Σ aᵢ bᵢ` over the shorter length, in eight interleaved partial sums (one chain of
+/// dependent multiply-adds would wait on each one's latency; the compiler may not
+/// reassociate a float sum by itself).
+#[inline(always)]
+fn dot<A: Madd>(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 8];
+    let (ac, bc) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ar, br) = (ac.remainder(), bc.remainder());
+    for (x, y) in ac.zip(bc) {
+        for k in 0..8 {
+            acc[k] = A::madd(x[k], y[k], acc[k]);
+        }
+    }
+    let mut tail = 0.0;
+    for (&x, &y) in ar.iter().zip(br) {
+        tail = A::madd(x, y, tail);
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
+}
+
 /// The numeric factor `L` (`H = L Lᵀ`) over a [`BlockSymbolic`], with `B × B` blocks and the
 /// scalar unknowns of block `q` at `qB .. qB + B` (elimination order).
 pub(crate) struct BlockCholesky<const B: usize> {
@@ -491,6 +515,9 @@ pub(crate) struct BlockCholesky<const B: usize> {
     cursor: Vec<usize>,
     /// Gathered rows below a supernode in the solves.
     gathered: Vec<f64>,
+    /// 1 / L[k, k] (the solves multiply: a division in their dependent chains costs ~4
+    /// multiply-adds).
+    inv_diag: Vec<f64>,
     /// Whether the AVX2 + FMA variants of the kernels run on this CPU.
     fused: bool,
     /// Whether `values` holds the factor of the last matrix (the last factorisation
@@ -534,6 +561,7 @@ impl<const B: usize> BlockCholesky<B> {
             next: vec![NONE; ns],
             cursor: vec![0; ns],
             gathered: vec![0.0; max_below],
+            inv_diag: vec![0.0; nb * B],
             fused: fused_available(),
             factored: false,
             symbolic,
@@ -630,7 +658,12 @@ impl<const B: usize> BlockCholesky<B> {
                 d = next_d;
             }
             // The panel itself.
-            factor_panel::<A, B>(&mut self.values[v0..v1], w, ld)?;
+            factor_panel::<A, B>(
+                &mut self.values[v0..v1],
+                &mut self.inv_diag[c0..c0 + w],
+                w,
+                ld,
+            )?;
             // s updates the supernode of its first row below next.
             if let Some(&p) = self.symbolic.below(s).first() {
                 let t = self.symbolic.supernode_of[p];
@@ -721,7 +754,7 @@ impl<const B: usize> BlockCholesky<B> {
                 below.fill(0.0);
                 for j in 0..w {
                     let col = &panel[j * ld..(j + 1) * ld];
-                    let xj = xc[c0 + j] / col[j];
+                    let xj = xc[c0 + j] * self.inv_diag[c0 + j];
                     xc[c0 + j] = xj;
                     for i in j + 1..w {
                         xc[c0 + i] = A::madd(-col[i], xj, xc[c0 + i]);
@@ -746,14 +779,10 @@ impl<const B: usize> BlockCholesky<B> {
                 }
                 for j in (0..w).rev() {
                     let col = &panel[j * ld..(j + 1) * ld];
-                    let mut sum = xc[c0 + j];
-                    for (&l, &g) in col[w..].iter().zip(below.iter()) {
-                        sum = A::madd(-l, g, sum);
-                    }
-                    for i in j + 1..w {
-                        sum = A::madd(-col[i], xc[c0 + i], sum);
-                    }
-                    xc[c0 + j] = sum / col[j];
+                    let sum = xc[c0 + j]
+                        - dot::<A>(&col[w..], below)
+                        - dot::<A>(&col[j + 1..w], &xc[c0 + j + 1..c0 + w]);
+                    xc[c0 + j] = sum * self.inv_diag[c0 + j];
                 }
             }
         }
