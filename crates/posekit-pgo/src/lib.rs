@@ -56,7 +56,7 @@
 //! | [`objective`] | [`Objective`] (GTSAM's ½χ², g2o's χ², SE-Sync's chordal f, geodesic), [`Cost`], [`RobustKernel`], [`evaluate`] |
 //! | [`init`] | [`Initialization`]: chordal relaxation (Carlone et al. 2015), spanning tree / odometry, the graph's values; [`initial_poses`] |
 //! | [`solver`] | [`optimize`], [`optimize_with_callback`], [`Options`], [`Method`], [`LinearSolver`], [`Solution`], [`IterationReport`], [`StageReport`], [`Termination`], [`Timings`], [`SolveError`] |
-//! | [`pose2`] | [`Pose2`], a stand-in for the core's SE(2) type |
+//! | [`pose2`] | [`Pose2`], g2o's `(x, y, θ)` as written (lossless files); converts to and from [`posekit::Pose2`] |
 //!
 //! ## g2o's, GTSAM's and SE-Sync's costs on the same file
 //!
