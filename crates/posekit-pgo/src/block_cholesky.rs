@@ -74,9 +74,11 @@ fn fused_available() -> bool {
 }
 
 /// Relaxed amalgamation: a merged supernode of at most `.0` block columns may hold up to
-/// `.1` of its entries as zeros (faer's defaults, counted in blocks instead of scalars: the
-/// per-update overhead is what merging saves).
-const RELAX: [(usize, f64); 4] = [(8, 1.0), (16, 0.5), (32, 0.2), (usize::MAX, 0.1)];
+/// `.1` of its entries as zeros. Merging saves per-update overhead and costs multiply-adds
+/// on zeros; tuned on the 2D sets (min of 9 interleaved runs, against these): faer's
+/// defaults counted in blocks, [(4, 1), (16, 0.8), (48, 0.1), (∞, 0.05)], 3–8 % slower;
+/// [(8, 1), (16, 0.5), (32, 0.2), (∞, 0.1)] 6–10 %; no merging 1–5 %.
+const RELAX: [(usize, f64); 4] = [(2, 1.0), (4, 0.5), (16, 0.2), (usize::MAX, 0.05)];
 
 /// The supernodal structure of the Cholesky factor of a block pattern (block level: the
 /// same for every block size).

@@ -477,17 +477,18 @@ struct SupernodalFactor {
     refine_r: Vec<f64>,
 }
 
-/// Factors with fewer values than this (8 MB in double precision) and with at most
-/// [`BLOCKED_MAX_WORK`] multiply-adds per supernode use [`BlockCholesky`] …
+/// Factors with fewer values than this (8 MB in double precision) and at most
+/// [`BLOCKED_MAX_WORK`] multiply-adds use [`BlockCholesky`] …
 const BLOCKED_MAX_VALUES: usize = SINGLE_PRECISION_MIN_VALUES;
-/// … where faer's per-supernode overhead dominates. Measured per factorisation (first
-/// one, page faults included): M3500's LM system (3×3 blocks, 10 k multiply-adds per
-/// supernode) 1.9 ms against faer's 4.1 ms, its initialisation's 1.3 / 0.37 ms against
-/// 2.3 / 1.1 ms, smallGrid3D's 3×3 system (21 k) 0.18 ms against 0.34 ms; from ~50 k on faer's
-/// blocked dense kernels win (sphere2500's 3×3 system, 57 k: 6.8 ms against 6.2 ms;
-/// torus3D's, 108 k: 24 ms against 11 ms; parking-garage's 6×6, 361 k: 8.2 ms against
-/// 4.6 ms).
-const BLOCKED_MAX_WORK: f64 = 40_000.0;
+/// … where faer's per-supernode overhead outweighs its blocked dense kernels. Measured per
+/// factorisation (first / later ones; blocked against faer): M3500's LM system (3×3
+/// blocks, 6.7 M multiply-adds) 1.5 / 1.2–1.4 ms against 3.4–3.8 / 2.5–2.8 ms, its
+/// initialisation's 1.0 / 0.37 ms against 2.2 / 1.0 ms; smallGrid3D's 6×6 system (6.7 M)
+/// 0.70 / 0.36 ms against 0.80 / 0.42 ms; parking-garage's 6×6 (10.5 M) 5.6 / 2.7 ms
+/// against 5.2 / 3.4 ms (faer's single precision fails there first); sphere2500's 3×3
+/// (28 M) 5.0–9.8 against 6.1–8.1 ms, a tie (left to faer); torus3D's 3×3 (112 M, large supernodes at
+/// the top) 14.2 ms against 10.8–13.4 ms, faer's.
+const BLOCKED_MAX_WORK: f64 = 2e7;
 
 impl<const B: usize> BlockSystem<B> {
     /// The structure, the symbolic factorisation and the scratch for up to `max_rhs`
@@ -506,7 +507,7 @@ impl<const B: usize> BlockSystem<B> {
         let values = pattern.estimated_factor_bytes(B) / 8.0;
         let blocked = values < BLOCKED_MAX_VALUES as f64 && values < single_min_values as f64 && {
             let symbolic = pattern.block_symbolic();
-            symbolic.multiply_adds(B) <= BLOCKED_MAX_WORK * symbolic.len() as f64
+            symbolic.multiply_adds(B) <= BLOCKED_MAX_WORK
         };
         Self::with_factorization(pattern, max_rhs, single_min_values, blocked)
     }
@@ -965,14 +966,7 @@ impl SupernodalFactor {
                 return true;
             }
         }
-        let n = x.len();
-        let x = MatMut::from_column_major_slice_mut(x, n, 1);
-        supernodal::SupernodalLltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
-            Conj::No,
-            x,
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-        );
+        self.solve_double(x, 1);
         true
     }
 
@@ -1004,6 +998,12 @@ impl SupernodalFactor {
                 return;
             }
         }
+        self.solve_double(x, ncols);
+    }
+
+    /// `x ← (L Lᵀ)⁻¹ x` with the double-precision factor, for the `ncols` columns of `x`.
+    fn solve_double(&mut self, x: &mut [f64], ncols: usize) {
+        let n = x.len() / ncols.max(1);
         let x = MatMut::from_column_major_slice_mut(x, n, ncols);
         supernodal::SupernodalLltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
             Conj::No,
