@@ -785,6 +785,16 @@ const CHORD_TRIGGER: f64 = 3.0;
 /// this, every final cost is within 8e-8 of the plain rule's.
 const CHORD_CONTINUATION_TOLERANCE: f64 = 1e-6;
 
+/// What [`Lm::chord_step`] did.
+enum ChordStep {
+    /// No previous factor, or a predicted decrease above the chord tolerance.
+    NotTaken,
+    /// Tried; it did not lower the cost (the poses are unchanged).
+    Rejected,
+    /// Taken: the new cost.
+    Taken(f64),
+}
+
 struct StageParams<'a> {
     index: usize,
     objective: Objective,
@@ -876,6 +886,72 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
         }
         for (v, r) in self.rhs.iter().enumerate() {
             system.add_rhs(v, 0, r);
+        }
+    }
+
+    /// A chord step ([`CHORD_TRIGGER`]) from `poses` (cost `f`, `H` and `−g` assembled
+    /// there): the step solved with the previous factorisation (damping `lam`), taken if its
+    /// predicted decrease is within the stage's chord tolerance and it lowers the cost.
+    #[allow(clippy::too_many_arguments)]
+    fn chord_step(
+        &mut self,
+        system: &mut LinearSystem<N>,
+        poses: &mut Vec<G>,
+        f: f64,
+        stage: &StageParams<'_>,
+        lam: f64,
+        iteration: usize,
+        callback: &mut dyn FnMut(&IterationReport),
+    ) -> ChordStep {
+        if !system.solve_with_previous_factor(&mut self.step) {
+            return ChordStep::NotTaken;
+        }
+        let objective = stage.objective;
+        let kernel = stage.options.kernel;
+        let bd: f64 = self
+            .step
+            .iter()
+            .zip(&self.rhs)
+            .map(|(s, r)| s.iter().zip(r).map(|(a, b)| a * b).sum::<f64>())
+            .sum();
+        // ½bᵀδ of ½Σρ, in the reported scale
+        let predicted = bd * objective.scale();
+        if !(0.0..=stage.chord_tolerance * f).contains(&predicted) {
+            return ChordStep::NotTaken;
+        }
+        let free = &self.structure.free;
+        for (k, &v) in free.iter().enumerate() {
+            self.candidate[v] = poses[v].retract(&self.step[k]);
+        }
+        let f_new = self.problem.cost(&self.candidate, objective, kernel);
+        let accept = f_new.is_finite() && f_new <= f;
+        let step_norm = self
+            .step
+            .iter()
+            .flatten()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt();
+        callback(&IterationReport {
+            stage: stage.index,
+            objective,
+            iteration,
+            cost: if accept { f_new } else { f },
+            candidate_cost: f_new,
+            step_norm,
+            lambda: lam,
+            accepted: accept,
+            linear_iterations: 0,
+            elapsed: stage.start.elapsed(),
+        });
+        if accept {
+            core::mem::swap(poses, &mut self.candidate);
+            ChordStep::Taken(f_new)
+        } else {
+            for &v in free {
+                self.candidate[v] = poses[v];
+            }
+            ChordStep::Rejected
         }
     }
 
@@ -1022,50 +1098,16 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                 if !gn
                     && rel <= CHORD_TRIGGER * stage.relative_tolerance.sqrt()
                     && iteration < options.max_iterations
-                    && system.solve_with_previous_factor(&mut self.step)
                 {
-                    let bd: f64 = self
-                        .step
-                        .iter()
-                        .zip(&self.rhs)
-                        .map(|(s, r)| s.iter().zip(r).map(|(a, b)| a * b).sum::<f64>())
-                        .sum();
-                    let predicted = 0.5 * bd / half;
-                    if (0.0..=stage.chord_tolerance * f).contains(&predicted) {
-                        iteration += 1;
-                        for (k, &v) in free.iter().enumerate() {
-                            self.candidate[v] = poses[v].retract(&self.step[k]);
-                        }
-                        let f_new = problem.cost(&self.candidate, objective, kernel);
-                        let accept = f_new.is_finite() && f_new <= f;
-                        let step_norm = self
-                            .step
-                            .iter()
-                            .flatten()
-                            .map(|v| v * v)
-                            .sum::<f64>()
-                            .sqrt();
-                        callback(&IterationReport {
-                            stage: stage.index,
-                            objective,
-                            iteration,
-                            cost: if accept { f_new } else { f },
-                            candidate_cost: f_new,
-                            step_norm,
-                            lambda: lam,
-                            accepted: accept,
-                            linear_iterations: 0,
-                            elapsed: stage.start.elapsed(),
-                        });
-                        if accept {
-                            core::mem::swap(poses, &mut self.candidate);
+                    match self.chord_step(system, poses, f, stage, lam, iteration + 1, callback) {
+                        ChordStep::NotTaken => {}
+                        ChordStep::Rejected => iteration += 1,
+                        ChordStep::Taken(f_new) => {
+                            iteration += 1;
                             report.accepted += 1;
                             f = f_new;
                             termination = Termination::RelativeDecrease;
                             break;
-                        }
-                        for &v in free {
-                            self.candidate[v] = poses[v];
                         }
                     }
                 }
