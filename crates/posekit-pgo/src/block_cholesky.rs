@@ -570,6 +570,12 @@ impl<const B: usize> BlockCholesky<B> {
         }
     }
 
+    /// Runs the portable kernels from now on (tests: the CPU picks the fused ones).
+    #[cfg(test)]
+    pub(crate) fn use_portable_kernels(&mut self) {
+        self.fused = false;
+    }
+
     /// Whether the last factorisation succeeded.
     pub(crate) fn is_factored(&self) -> bool {
         self.factored

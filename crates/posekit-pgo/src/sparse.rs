@@ -1328,8 +1328,15 @@ mod tests {
     }
 
     fn check_against_dense<const B: usize>(nb: usize, loops: usize, seed: u64) {
-        for blocked in [true, false] {
+        // blocked with the CPU's kernels, blocked with the portable ones, faer's
+        for (blocked, portable) in [(true, false), (true, true), (false, false)] {
             let (mut s, dense, rhs) = random_system::<B>(nb, loops, seed, blocked, 2);
+            if portable {
+                match &mut s.factor {
+                    Factorization::Blocked(c) => c.use_portable_kernels(),
+                    Factorization::Supernodal(_) => unreachable!(),
+                }
+            }
             s.factor(|_| 0.0).unwrap();
             let mut x0 = vec![[0.0; B]; nb];
             let mut x1 = vec![[0.0; B]; nb];
@@ -1345,7 +1352,8 @@ mod tests {
                     .fold(0.0, f64::max);
                 assert!(
                     err <= 1e-12 * scale,
-                    "B = {B}, nb = {nb}, blocked = {blocked}: error {err:e} (scale {scale:e})"
+                    "B = {B}, nb = {nb}, blocked = {blocked}, portable = {portable}: error \
+                     {err:e} (scale {scale:e})"
                 );
             }
         }
