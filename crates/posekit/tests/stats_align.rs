@@ -1056,8 +1056,12 @@ fn prop_align_vectors<T: Real>(
         let big_b: Vec<Vector3<T>> = b.iter().map(|v| *v * ks).collect();
         let scaled = align_vectors(&big_a, &big_b, None).unwrap();
         prop_assert!(scaled.rotation.angle_to(base.rotation).to_f64() <= tol);
-        let rel = (scaled.rssd / ks - base.rssd).abs() / base.rssd.max(T::EPSILON);
-        prop_assert!(rel.to_f64() <= 64.0 * e);
+        // The rssd is accurate to ε·size, not to ε·rssd: a small residual of large vectors
+        // (rssd 0.08 of size 6.8 in f32) is what is left of a difference of squares. Its
+        // error relative to itself reached 74ε on one random case; relative to the size it
+        // is below ε.
+        let diff = (scaled.rssd / ks - base.rssd).abs();
+        prop_assert!(diff.to_f64() <= 64.0 * e * size, "{diff} of size {size}");
     }
     Ok(())
 }
@@ -1760,3 +1764,51 @@ macro_rules! scalar_suite {
 
 scalar_suite!(f64_suite, f64);
 scalar_suite!(f32_suite, f32);
+
+/// The random case that failed the old rssd bound (relative to the rssd itself) once.
+#[test]
+fn align_vectors_small_residual_of_large_vectors_f32() {
+    let r = [
+        0.395_284_148_655_555_33,
+        0.168_093_990_439_816_8,
+        0.428_755_333_708_140_5,
+        0.794_772_744_887_802_9,
+    ];
+    let bs = vec![
+        [
+            -1.903_194_812_328_503_2,
+            -1.440_365_056_290_706_4,
+            1.054_952_672_261_514_8,
+        ],
+        [
+            -1.250_639_466_319_054_3,
+            -1.683_449_189_291_526_9,
+            1.108_002_813_072_467_5,
+        ],
+        [
+            0.849_792_733_082_135_2,
+            1.645_475_489_684_807_8,
+            -0.064_980_822_706_563_9,
+        ],
+    ];
+    let mut noise = vec![
+        [
+            -0.073_234_405_348_220_29,
+            -0.087_065_594_127_878_88,
+            0.034_868_761_129_676_816,
+        ],
+        [
+            -0.081_819_182_406_375_76,
+            -0.062_394_637_491_962_96,
+            0.046_554_626_669_863_54,
+        ],
+        [
+            -0.033_866_363_064_503_455,
+            0.032_340_631_367_592_24,
+            -0.024_961_141_131_668_745,
+        ],
+    ];
+    noise.extend([[0.0; 3]; 5]);
+    let identity = [0.0, 0.0, 0.0, 1.0];
+    prop_align_vectors::<f32>(r, bs, noise, identity, identity).unwrap();
+}
