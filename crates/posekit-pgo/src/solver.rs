@@ -35,10 +35,11 @@
 //! The normal equations `H = Σ Jᵀ Ω J`, `g = Σ Jᵀ Ω e` are assembled block by block straight
 //! into the value array of the factorisation (see `sparse.rs`), damped as
 //! `H + λ·diag(H)` (Marquardt's scaling, diagonal clamped to [1e-6, 1e32] as Ceres does),
-//! and solved by a supernodal Cholesky (`sparse.rs`). The gain ratio ρ = actual / predicted decrease
-//! accepts the step when ρ > 0 and updates λ as Nielsen's rule does
+//! and solved by a supernodal Cholesky (`sparse.rs`). The gain ratio ρ = actual / predicted
+//! decrease accepts the step when ρ > 0 and updates λ as Nielsen's rule does
 //! (λ ← λ·max(⅓, 1 − (2ρ − 1)³) on success, λ ← λν, ν ← 2ν on failure). Robust kernels
-//! weigh each edge by ρ'(s) (IRLS).
+//! weigh each edge by ρ'(s) (IRLS). Once steps are small, a stage may end on a chord step
+//! (the next step solved with the previous factorisation, [`Options::relative_tolerance`]).
 //!
 //! ## Large graphs: the iterative linear solver
 //!
