@@ -122,8 +122,8 @@ pub struct Options {
     /// stage also stops after a *chord step*: once steps are small, the next one is first
     /// solved with the previous factorisation, and if its predicted decrease is below this
     /// fraction it is taken (when it lowers the cost) instead of factorising once more only
-    /// to confirm convergence (on 36 noisy synthetic graphs the final costs moved by at
-    /// most 8e-8 relative).
+    /// to confirm convergence (on 72 noisy synthetic graphs, 36 in 3D and 36 in 2D, the
+    /// final costs moved by at most 8e-8 relative).
     pub relative_tolerance: f64,
     /// The relative tolerance of the continuation stage (default 1e-3: its result only has
     /// to be in the basin of the final objective's minimiser). It ends on a chord step (see
@@ -781,9 +781,10 @@ const CHORD_TRIGGER: f64 = 3.0;
 /// A continuation stage's end point decides the basin the last stage converges in: it ends
 /// on a chord step only where that step is as good as the full iteration's (predicted
 /// decrease ≤ 1e-6 relative, far below its 1e-3 tolerance), so that it ends where it
-/// would have ended anyway. Measured on 36 noisy synthetic graphs (σ_R = 0.4, 3D and
-/// 2D): with its own tolerance (1e-3) one of them went to a 2.4 % worse minimum; with
-/// this, every final cost is within 8e-8 of the plain rule's.
+/// would have ended anyway. Measured on 72 noisy synthetic graphs (σ_R = 0.4; torus, grid
+/// and sphere, 12 seeds each, in 3D and in 2D): with its own tolerance (1e-3) one of them
+/// went to a 2.4 % worse minimum; with this, every final cost is within 8e-8 of the plain
+/// rule's.
 const CHORD_CONTINUATION_TOLERANCE: f64 = 1e-6;
 
 /// What [`Lm::chord_step`] did.
