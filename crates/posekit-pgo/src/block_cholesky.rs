@@ -221,18 +221,29 @@ impl BlockSymbolic {
             let p = below.len();
             let b = b as f64;
             total += (w * b) * (w * b) * ((w + p as f64) * b) / 2.0;
-            let mut k1 = 0;
-            while k1 < p {
-                let t = self.supernode_of[below[k1]];
-                let mut k2 = k1;
-                while k2 < p && self.supernode_of[below[k2]] == t {
-                    k2 += 1;
-                }
+            for (k1, k2) in self.update_runs(s) {
                 total += ((p - k1) * (k2 - k1)) as f64 * w * b * b * b;
-                k1 = k2;
             }
         }
         total
+    }
+
+    /// Supernode `s`'s updates, one per run `k1..k2` of its rows below that lie in one
+    /// supernode's columns (the order [`BlockCholesky`] applies them in).
+    fn update_runs(&self, s: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let below = self.below(s);
+        let mut k1 = 0;
+        core::iter::from_fn(move || {
+            let t = self.supernode_of[*below.get(k1)?];
+            let k2 = k1
+                + below[k1..]
+                    .iter()
+                    .take_while(|&&r| self.supernode_of[r] == t)
+                    .count();
+            let run = (k1, k2);
+            k1 = k2;
+            Some(run)
+        })
     }
 
     fn below(&self, s: usize) -> &[usize] {
@@ -540,17 +551,9 @@ impl<const B: usize> BlockCholesky<B> {
             let p = below.len();
             val_ptr.push(val_ptr[s] + (w + p) * w * B * B);
             max_below = max_below.max(p * B);
-            // s's updates, one per run of its rows below in one supernode: (rows from the
-            // run on) × (the run).
-            let mut k1 = 0;
-            while k1 < p {
-                let t = symbolic.supernode_of[below[k1]];
-                let mut k2 = k1;
-                while k2 < p && symbolic.supernode_of[below[k2]] == t {
-                    k2 += 1;
-                }
+            // s's updates: (rows from the run on) × (the run).
+            for (k1, k2) in symbolic.update_runs(s) {
                 max_update = max_update.max((p - k1) * (k2 - k1) * B * B);
-                k1 = k2;
             }
         }
         let nb = symbolic.supernode_of.len();
