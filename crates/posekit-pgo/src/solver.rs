@@ -810,6 +810,34 @@ struct StageParams<'a> {
     start: Instant,
 }
 
+impl StageParams<'_> {
+    /// The report of an iteration that tried a step from cost `f` to `f_new`.
+    #[allow(clippy::too_many_arguments)]
+    fn report(
+        &self,
+        iteration: usize,
+        f: f64,
+        f_new: f64,
+        step_norm: f64,
+        lambda: f64,
+        accepted: bool,
+        linear_iterations: usize,
+    ) -> IterationReport {
+        IterationReport {
+            stage: self.index,
+            objective: self.objective,
+            iteration,
+            cost: if accepted { f_new } else { f },
+            candidate_cost: f_new,
+            step_norm,
+            lambda,
+            accepted,
+            linear_iterations,
+            elapsed: self.start.elapsed(),
+        }
+    }
+}
+
 /// The LM / GN loop's buffers (allocated once, reused by every stage and iteration).
 struct Lm<'a, G, const N: usize> {
     problem: &'a Problem<G, N>,
@@ -921,11 +949,7 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
         if !(0.0..=stage.chord_tolerance * f).contains(&predicted) {
             return ChordStep::NotTaken;
         }
-        let free = &self.structure.free;
-        for (k, &v) in free.iter().enumerate() {
-            self.candidate[v] = poses[v].retract(&self.step[k]);
-        }
-        let f_new = self.problem.cost(&self.candidate, objective, kernel);
+        let f_new = self.candidate_cost(poses, objective, kernel);
         let accept = f_new.is_finite() && f_new <= f;
         let step_norm = self
             .step
@@ -934,27 +958,27 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
             .map(|v| v * v)
             .sum::<f64>()
             .sqrt();
-        callback(&IterationReport {
-            stage: stage.index,
-            objective,
-            iteration,
-            cost: if accept { f_new } else { f },
-            candidate_cost: f_new,
-            step_norm,
-            lambda: lam,
-            accepted: accept,
-            linear_iterations: 0,
-            elapsed: stage.start.elapsed(),
-        });
+        callback(&stage.report(iteration, f, f_new, step_norm, lam, accept, 0));
         if accept {
             core::mem::swap(poses, &mut self.candidate);
             ChordStep::Taken(f_new)
         } else {
-            for &v in free {
-                self.candidate[v] = poses[v];
-            }
+            // (the next step's candidate overwrites every free vertex)
             ChordStep::Rejected
         }
+    }
+
+    /// Retracts `poses` by `self.step` into `self.candidate` and returns its cost.
+    fn candidate_cost(
+        &mut self,
+        poses: &[G],
+        objective: Objective,
+        kernel: Option<RobustKernel>,
+    ) -> f64 {
+        for (k, &v) in self.structure.free.iter().enumerate() {
+            self.candidate[v] = poses[v].retract(&self.step[k]);
+        }
+        self.problem.cost(&self.candidate, objective, kernel)
     }
 
     #[allow(clippy::too_many_lines)]
@@ -1051,27 +1075,21 @@ impl<'a, G: Group<N>, const N: usize> Lm<'a, G, N> {
                 }
             }
             let step_norm = step_norm2.sqrt();
-            for (k, &v) in free.iter().enumerate() {
-                self.candidate[v] = poses[v].retract(&self.step[k]);
-            }
-            let f_new = problem.cost(&self.candidate, objective, kernel);
+            let f_new = self.candidate_cost(poses, objective, kernel);
             // predicted decrease of ½Σρ: ½(bᵀδ + λ δᵀDδ); in the reported scale:
             let predicted = 0.5 * (bd + dd) / half;
             let actual = f - f_new;
             let rho = actual / predicted;
             let accept = f_new.is_finite() && if gn { actual >= 0.0 } else { rho > 0.0 };
-            callback(&IterationReport {
-                stage: stage.index,
-                objective,
+            callback(&stage.report(
                 iteration,
-                cost: if accept { f_new } else { f },
-                candidate_cost: f_new,
+                f,
+                f_new,
                 step_norm,
-                lambda: lam,
-                accepted: accept,
+                lam,
+                accept,
                 linear_iterations,
-                elapsed: stage.start.elapsed(),
-            });
+            ));
             if accept {
                 core::mem::swap(poses, &mut self.candidate);
                 for &v in free {
