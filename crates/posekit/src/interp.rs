@@ -392,6 +392,13 @@ impl<T: Real> Slerp<T> {
     /// # Ok::<(), posekit::Error>(())
     /// ```
     pub fn eval(&self, t: T) -> Result<Quat<T>, Error> {
+        let (i, alpha) = self.locate(t)?;
+        Ok(self.eval_at(i, alpha, slerp_tail))
+    }
+
+    /// The interval of `t` and the fraction of it, with [`Slerp::eval`]'s checks.
+    #[inline]
+    pub(crate) fn locate(&self, t: T) -> Result<(usize, T), Error> {
         if !t.is_finite() {
             return Err(Error::NonFinite {
                 what: "interpolation time",
@@ -406,8 +413,7 @@ impl<T: Real> Slerp<T> {
                 max: self.times[n].to_f64(),
             });
         }
-        let (i, alpha) = self.locate_checked(t);
-        Ok(self.eval_at(i, alpha, slerp_tail))
+        Ok(self.locate_checked(t))
     }
 
     /// The interval of `t` (finite, in range) and the fraction α of it, as SciPy:
@@ -514,25 +520,6 @@ fn buckets<T: Real>(times: &[T]) -> (T, T, Vec<usize>) {
 
 #[cfg(feature = "std")]
 impl Slerp<f64> {
-    /// The interval of `t` and the fraction of it, with [`Slerp::eval`]'s checks.
-    #[inline]
-    pub(crate) fn locate(&self, t: f64) -> Result<(usize, f64), Error> {
-        if !t.is_finite() {
-            return Err(Error::NonFinite {
-                what: "interpolation time",
-            });
-        }
-        let n = self.times.len() - 1;
-        if t < self.times[0] || t > self.times[n] {
-            return Err(Error::OutOfRange {
-                value: t,
-                min: self.times[0],
-                max: self.times[n],
-            });
-        }
-        Ok(self.locate_checked(t))
-    }
-
     /// [`Slerp::eval`] on interval `i` at `alpha`, with `tail(q0, u, φ, α)` (pairs as
     /// `(hi, lo)`) computing `q0 ⊗ exp(α·(φ, u))`.
     #[inline(always)]
