@@ -53,8 +53,9 @@
 //! | [`Real`] | the scalar trait (`f32`, `f64`) |
 //! | [`Error`] | what was wrong with an input |
 //!
-//! Features: `std` (default; without it the crate is `no_std` and the interpolators that own
-//! their keys are left out), `rand` (uniform random rotations).
+//! Features: `std` (default; without it the crate is `no_std`, and the interpolators that
+//! own their keys and the `batch` kernels, which choose their CPU variant at run time, are
+//! left out), `rand` (uniform random rotations).
 //!
 //! ## References
 //! - \[seed\] B.-S. Chen, *Rotation representation* (the note this crate implements).
@@ -73,6 +74,7 @@
 #![warn(missing_docs)]
 
 pub mod align;
+#[cfg(feature = "std")]
 pub mod batch;
 pub mod camera;
 pub mod error;
