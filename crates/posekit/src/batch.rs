@@ -527,17 +527,9 @@ fn euler_impl<S: Arith, const L: usize>(
     out: &mut [f64],
 ) -> bool {
     // As Quat::to_euler: the extrinsic order, the proper-Euler form, the parity.
-    let [s0, s1, s2] = seq.axes();
+    let ([i, j, k], proper, even) = seq.computation_axes();
     let extrinsic = seq.is_extrinsic();
-    let (i, j, k) = if extrinsic {
-        (s0, s1, s2)
-    } else {
-        (s2, s1, s0)
-    };
-    let proper = i == k;
-    let k = if proper { 3 - i - j } else { k };
-    let (i, j, k) = (usize::from(i), usize::from(j), usize::from(k));
-    let parity = if (i + 1) % 3 == j { 1.0 } else { -1.0 };
+    let parity = if even { 1.0 } else { -1.0 };
     let locked_sign = if extrinsic { -1.0 } else { 1.0 };
     let mut any_lock = false;
     run_blocks::<4, 3, L>(

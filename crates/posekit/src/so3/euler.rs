@@ -125,6 +125,23 @@ impl EulerSeq {
         self.extrinsic
     }
 
+    /// Step 0 of the conversion to angles (\[BV22\]): the axes in the extrinsic order of the
+    /// computation (an intrinsic sequence reversed), the third one completed to the missing
+    /// axis for a proper sequence (`i = k` there), whether the sequence is proper, and
+    /// whether (i, j, k) is an even permutation of (x, y, z).
+    pub(crate) const fn computation_axes(self) -> ([usize; 3], bool, bool) {
+        let [s0, s1, s2] = self.axes;
+        let (i, j, k) = if self.extrinsic {
+            (s0, s1, s2)
+        } else {
+            (s2, s1, s0)
+        };
+        let proper = i == k;
+        let k = if proper { 3 - i - j } else { k };
+        let (i, j, k) = (i as usize, j as usize, k as usize);
+        ([i, j, k], proper, (i + 1) % 3 == j)
+    }
+
     /// True for intrinsic (moving-axis, upper-case) sequences.
     #[must_use]
     pub const fn is_intrinsic(self) -> bool {
@@ -250,17 +267,9 @@ impl<T: Real> Quat<T> {
     /// ```
     pub fn to_euler(self, seq: EulerSeq) -> EulerAngles<T> {
         // Step 0: the extrinsic order of the computation (intrinsic = reversed extrinsic).
-        let [s0, s1, s2] = seq.axes;
-        let (i, j, k) = if seq.extrinsic {
-            (s0, s1, s2)
-        } else {
-            (s2, s1, s0)
-        };
-        let proper = i == k;
-        let k = if proper { 3 - i - j } else { k };
-        let (i, j, k) = (usize::from(i), usize::from(j), usize::from(k));
+        let ([i, j, k], proper, even) = seq.computation_axes();
         // ε = +1 for an even permutation (x, y, z), (y, z, x), (z, x, y), −1 otherwise.
-        let parity = if (i + 1) % 3 == j { T::ONE } else { -T::ONE };
+        let parity = if even { T::ONE } else { -T::ONE };
         let q = self.to_array();
         let w = q[3];
 
