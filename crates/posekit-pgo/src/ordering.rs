@@ -34,41 +34,9 @@ pub(crate) struct Graph {
 impl Graph {
     /// The graph of the pairs (a ≠ b; duplicates allowed).
     pub(crate) fn new(n: usize, pairs: &[(usize, usize)]) -> Self {
-        let mut count = vec![0usize; n + 1];
-        for &(a, b) in pairs {
-            count[a] += 1;
-            count[b] += 1;
-        }
-        let mut ptr = vec![0usize; n + 1];
-        for v in 0..n {
-            ptr[v + 1] = ptr[v] + count[v];
-        }
-        let mut fill = ptr.clone();
-        let mut idx = vec![0usize; ptr[n]];
-        for &(a, b) in pairs {
-            idx[fill[b]] = a;
-            fill[b] += 1;
-            idx[fill[a]] = b;
-            fill[a] += 1;
-        }
-        let mut out_ptr = vec![0usize; n + 1];
-        let mut w = 0;
-        for v in 0..n {
-            idx[ptr[v]..ptr[v + 1]].sort_unstable();
-            let start = w;
-            let mut last = usize::MAX;
-            for k in ptr[v]..ptr[v + 1] {
-                if idx[k] != last {
-                    last = idx[k];
-                    idx[w] = last;
-                    w += 1;
-                }
-            }
-            out_ptr[v] = start;
-        }
-        out_ptr[n] = w;
-        idx.truncate(w);
-        Self { ptr: out_ptr, idx }
+        let (ptr, idx) =
+            compressed_columns(n, || pairs.iter().flat_map(|&(a, b)| [(a, b), (b, a)]));
+        Self { ptr, idx }
     }
 
     pub(crate) fn len(&self) -> usize {
@@ -78,6 +46,46 @@ impl Graph {
     fn neighbours(&self, v: usize) -> &[usize] {
         &self.idx[self.ptr[v]..self.ptr[v + 1]]
     }
+}
+
+/// The compressed columns of `n` columns holding the `(column, row)` entries that
+/// `entries()` yields (it is called twice: counts, then fill): every column's rows sorted,
+/// duplicates merged.
+pub(crate) fn compressed_columns<I: Iterator<Item = (usize, usize)>>(
+    n: usize,
+    entries: impl Fn() -> I,
+) -> (Vec<usize>, Vec<usize>) {
+    let mut ptr = vec![0usize; n + 1];
+    for (c, _) in entries() {
+        ptr[c + 1] += 1;
+    }
+    for c in 0..n {
+        ptr[c + 1] += ptr[c];
+    }
+    let mut fill = ptr.clone();
+    let mut idx = vec![0usize; ptr[n]];
+    for (c, r) in entries() {
+        idx[fill[c]] = r;
+        fill[c] += 1;
+    }
+    let mut out_ptr = vec![0usize; n + 1];
+    let mut w = 0;
+    for c in 0..n {
+        idx[ptr[c]..ptr[c + 1]].sort_unstable();
+        let start = w;
+        let mut last = usize::MAX;
+        for k in ptr[c]..ptr[c + 1] {
+            if idx[k] != last {
+                last = idx[k];
+                idx[w] = last;
+                w += 1;
+            }
+        }
+        out_ptr[c] = start;
+    }
+    out_ptr[n] = w;
+    idx.truncate(w);
+    (out_ptr, idx)
 }
 
 /// AMD: the elimination order (`order[k]` = the vertex eliminated k-th), or `None` if faer

@@ -149,44 +149,13 @@ impl BlockPattern {
 /// The lower block pattern of the pairs in the elimination positions `pos`: column `q`'s
 /// block rows `brow[bptr[q]..bptr[q + 1]]`, sorted, deduplicated, all `> q`.
 fn lower_pattern(nb: usize, pairs: &[(usize, usize)], pos: &[usize]) -> (Vec<usize>, Vec<usize>) {
-    let mut count = vec![0usize; nb + 1];
-    for &(a, b) in pairs {
-        let (pa, pb) = (pos[a], pos[b]);
-        count[pa.min(pb)] += 1;
-    }
-    let mut bptr = vec![0usize; nb + 1];
-    for q in 0..nb {
-        bptr[q + 1] = bptr[q] + count[q];
-    }
-    let mut fill = bptr.clone();
-    let mut brow = vec![0usize; bptr[nb]];
-    for &(a, b) in pairs {
-        let (pa, pb) = (pos[a], pos[b]);
-        let q = pa.min(pb);
-        brow[fill[q]] = pa.max(pb);
-        fill[q] += 1;
-    }
-    // Sort and deduplicate each column (parallel edges share a block).
-    let mut out_ptr = vec![0usize; nb + 1];
-    let mut w = 0;
-    for q in 0..nb {
-        let col = &mut brow[bptr[q]..bptr[q + 1]];
-        col.sort_unstable();
-        let start = w;
-        let mut last = usize::MAX;
-        for k in bptr[q]..bptr[q + 1] {
-            let p = brow[k];
-            if p != last {
-                brow[w] = p;
-                w += 1;
-                last = p;
-            }
-        }
-        out_ptr[q] = start;
-    }
-    out_ptr[nb] = w;
-    brow.truncate(w);
-    (out_ptr, brow)
+    // Parallel edges share a block: duplicates merge.
+    ordering::compressed_columns(nb, || {
+        pairs.iter().map(|&(a, b)| {
+            let (pa, pb) = (pos[a], pos[b]);
+            (pa.min(pb), pa.max(pb))
+        })
+    })
 }
 
 /// AMD's factor must need more than this many block flops (Σ c²) per vertex for nested
@@ -231,34 +200,17 @@ fn fill_reducing_order(
 fn factor_flops(g: &ordering::Graph, pos: &[usize]) -> Result<(f64, f64), SparseError> {
     let n = g.len();
     // Upper triangle of the permuted block pattern, with the diagonal.
-    let mut count = vec![0usize; n + 1];
-    for v in 0..n {
-        count[pos[v] + 1] += 1;
-        for &u in &g.idx[g.ptr[v]..g.ptr[v + 1]] {
-            if pos[u] < pos[v] {
-                count[pos[v] + 1] += 1;
-            }
-        }
-    }
-    for k in 0..n {
-        count[k + 1] += count[k];
-    }
-    let mut fill = count.clone();
-    let mut idx = vec![0usize; count[n]];
-    for v in 0..n {
-        let c = pos[v];
-        idx[fill[c]] = c;
-        fill[c] += 1;
-        for &u in &g.idx[g.ptr[v]..g.ptr[v + 1]] {
-            if pos[u] < c {
-                idx[fill[c]] = pos[u];
-                fill[c] += 1;
-            }
-        }
-    }
-    for c in 0..n {
-        idx[count[c]..count[c + 1]].sort_unstable();
-    }
+    let (count, idx) = ordering::compressed_columns(n, || {
+        (0..n).flat_map(|v| {
+            let c = pos[v];
+            core::iter::once((c, c)).chain(
+                g.idx[g.ptr[v]..g.ptr[v + 1]]
+                    .iter()
+                    .filter(move |&&u| pos[u] < c)
+                    .map(move |&u| (c, pos[u])),
+            )
+        })
+    });
     let upper = SymbolicSparseColMatRef::new_checked(n, n, &count, None, &idx);
     let mut etree = vec![0isize; n];
     let mut col_counts = vec![0usize; n];
