@@ -6,6 +6,7 @@
 mod convert;
 mod eval;
 mod info;
+mod interrupt;
 mod out;
 mod pgo;
 mod plot;
@@ -55,6 +56,7 @@ pub enum Failure {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    interrupt::install();
     let result = match &cli.command {
         Command::Convert(args) => convert::run(args),
         Command::Eval(args) => eval::run(args),

@@ -467,9 +467,9 @@ pub fn run(args: &PgoArgs) -> Result<(), Failure> {
     drop(file);
     let load = start.elapsed();
     // Fail now, not after the work, if an output cannot be created where it is to go.
-    drop(out::temporary_beside(&args.output)?);
+    out::Destination::of(&args.output)?.check()?;
     if let Some(path) = &args.plot {
-        drop(out::temporary_beside(path)?);
+        out::Destination::of(path)?.check()?;
     }
     let job = Job {
         args,
