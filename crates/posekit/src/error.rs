@@ -38,6 +38,17 @@ pub enum Error {
         /// The tolerance it was checked against.
         tolerance: f64,
     },
+    /// A quaternion (or axis, or unit complex number) from a source that promises a unit
+    /// norm, off by more than the tolerance: |‖q‖² − 1| (the quaternion's `q q* − 1`, as
+    /// `MᵀM − I` is a matrix's). See the `interop` module for where it applies.
+    NotUnit {
+        /// What was not unit ("quaternion", "axis", …).
+        what: &'static str,
+        /// |‖q‖² − 1| of the input.
+        deviation: f64,
+        /// The tolerance it was checked against.
+        tolerance: f64,
+    },
     /// A matrix with determinant ≤ 0: a reflection (or singular), not a rotation.
     NotRightHanded {
         /// The determinant of the input.
@@ -183,6 +194,15 @@ impl fmt::Display for Error {
                 f,
                 "matrix is not orthonormal: max |MᵀM − I| = {deviation:e} exceeds the \
                  tolerance {tolerance:e}"
+            ),
+            Self::NotUnit {
+                what,
+                deviation,
+                tolerance,
+            } => write!(
+                f,
+                "{what} is not unit: |‖q‖² − 1| = {deviation:e} exceeds the tolerance \
+                 {tolerance:e}"
             ),
             Self::NotRightHanded { determinant } => write!(
                 f,

@@ -70,6 +70,7 @@ pub(crate) type FramePair<A, B> = PhantomData<fn() -> (A, B)>;
 /// let p: Point3<Any> = Point3::new(1.0, 2.0, 3.0);
 /// assert_eq!(p.coords().y, 2.0);
 /// ```
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct Point3<F = Any, T = f64> {
     coords: Vector3<T>,
     frame: PhantomData<fn() -> F>,
@@ -127,6 +128,7 @@ impl<F, T: Real> fmt::Debug for Point3<F, T> {
 /// assert_eq!(p.coords(), Vector2::new(1.5, 2.0));
 /// # Ok::<(), posekit::Error>(())
 /// ```
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct Point2<F = Any, T = f64> {
     coords: Vector2<T>,
     frame: PhantomData<fn() -> F>,
@@ -186,6 +188,7 @@ impl<F, T: Real> fmt::Debug for Point2<F, T> {
 /// let p: Point3<World> = world_from_body * (body_from_world * Point3::new(1.0, 0.0, 0.0));
 /// assert!((p.coords() - Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-15);
 /// ```
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct Rotation<A = Any, B = Any, T = f64> {
     quat: Quat<T>,
     frames: FramePair<A, B>,

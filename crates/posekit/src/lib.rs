@@ -49,13 +49,14 @@
 //! | [`interp`] | slerp, SciPy's `Slerp` and `RotationSpline` |
 //! | [`stats`] | distances, chordal and geodesic means, uniform random rotations (feature `rand`) |
 //! | [`align`] | Wahba's problem (SciPy's `align_vectors`), Kabsch/Umeyama |
+//! | [`interop`] | features `mint`, `nalgebra`, `glam`, `serde`, `bytemuck`, `approx` (all off by default) |
 //! | [`Vector3`], [`Vector2`] | the vectors rotations act on |
 //! | [`Real`] | the scalar trait (`f32`, `f64`) |
 //! | [`Error`] | what was wrong with an input |
 //!
 //! Features: `std` (default; without it the crate is `no_std`, and the interpolators that
 //! own their keys and the `batch` kernels, which choose their CPU variant at run time, are
-//! left out), `rand` (uniform random rotations).
+//! left out), `rand` (uniform random rotations); the interoperability features of [`interop`].
 //!
 //! ## References
 //! - \[seed\] B.-S. Chen, *Rotation representation* (the note this crate implements).
@@ -80,6 +81,7 @@ pub mod camera;
 pub mod error;
 mod exact;
 pub mod frames;
+pub mod interop;
 pub mod interp;
 pub mod lie;
 mod linalg;

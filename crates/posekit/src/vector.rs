@@ -13,6 +13,7 @@ use core::ops::{Add, AddAssign, Div, Index, Mul, Neg, Sub, SubAssign};
 /// assert_eq!((a + b).norm(), 2.0_f64.sqrt());
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct Vector3<T = f64> {
     /// First component.
     pub x: T,
@@ -245,6 +246,7 @@ impl_vector_ops!(Vector2, x, y);
 /// assert_eq!(a.perp_dot(Vector2::new(1.0, 0.0)), -4.0);
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct Vector2<T = f64> {
     /// First component.
     pub x: T,

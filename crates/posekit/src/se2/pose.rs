@@ -23,6 +23,7 @@ use core::ops::Mul;
 /// assert!((p - Vector2::new(1.0, 1.0)).norm() < 1e-15);
 /// # Ok::<(), posekit::Error>(())
 /// ```
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct Pose2<A = Any, B = Any, T = f64> {
     rotation: Rot2<T>,
     translation: Vector2<T>,

@@ -31,6 +31,7 @@ use core::ops::Mul;
 /// assert!((back - Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-15);
 /// # Ok::<(), posekit::Error>(())
 /// ```
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct Pose3<A = Any, B = Any, T = f64> {
     rotation: Quat<T>,
     translation: Vector3<T>,

@@ -29,6 +29,7 @@ pub type Mat2<T> = [[T; 2]; 2];
 /// # Ok::<(), posekit::Error>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct Rot2<T = f64> {
     cos: T,
     sin: T,

@@ -30,6 +30,7 @@ pub const DEFAULT_ORTHONORMAL_TOLERANCE: f64 = 1e-6;
 /// assert_eq!(r.inverse() * r, Rot3::IDENTITY);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct Rot3<T = f64> {
     rows: Mat3<T>,
 }

@@ -24,6 +24,7 @@ use core::ops::{Mul, MulAssign, Neg};
 /// assert_eq!(q.to_wxyz(), [h, 0.0, 0.0, h]);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct Quat<T = f64> {
     x: T,
     y: T,

@@ -18,6 +18,7 @@ use crate::{Error, Quat, Real, Rot3, Vector3};
 /// assert_eq!(r, Rot3::IDENTITY);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)] // field order is the layout: src/interop/bytemuck.rs
 pub struct SixD<T = f64> {
     /// The first column (any non-zero length).
     pub c0: Vector3<T>,
