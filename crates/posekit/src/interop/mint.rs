@@ -18,7 +18,7 @@
 //! quaternion bit for bit (a matrix is computed from it, seed eq. 4.2, and a matrix read
 //! back is converted to a quaternion, ALGORITHMS.md A.1: each to a few ulp).
 //!
-//! [`IntoMint`](::mint::IntoMint) names the mint type of each posekit type, for APIs generic
+//! [`IntoMint`] names the mint type of each posekit type, for APIs generic
 //! over it: `Quaternion` for [`Quat`], `ColumnMatrix3` for [`Rot3`] (glam's choice),
 //! `ColumnMatrix4` for [`Pose3`], `Vector3`/`Point3` for vectors and points.
 //!
