@@ -10,7 +10,7 @@
 use crate::convert::{
     broadcast_items, broadcast_shapes, check_finite, data, data_mut, f64_array, fmt_shape,
     map_infallible, map_items, new_array, shape_of, try_map_broadcast, type_error, value_error,
-    with_tail,
+    with_tail, Input,
 };
 use crate::lie::{transform_arg, type_name};
 use crate::rigid::pose;
@@ -386,7 +386,7 @@ impl Camera {
         obj: &Bound<'py, PyAny>,
         w: usize,
         name: &str,
-    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Vec<usize>)> {
+    ) -> PyResult<(Input<'py>, Vec<usize>)> {
         let a = f64_array(obj)?;
         let shape = shape_of(&a);
         if shape.last() != Some(&w) {
@@ -431,8 +431,10 @@ impl Camera {
                 fmt_shape(&ds)
             ))
         })?;
-        let d1 = d.call_method1("reshape", (PyTuple::new(py, with_tail(&ds, &[1]))?,))?;
-        let pxs = broadcast_items(py, &px, 2, &batch)?;
+        let d1 = d
+            .as_any()
+            .call_method1("reshape", (PyTuple::new(py, with_tail(&ds, &[1]))?,))?;
+        let pxs = broadcast_items(py, px.as_any(), 2, &batch)?;
         let dss = broadcast_items(py, &d1, 1, &batch)?;
         let mut out = Vec::with_capacity(3 * dss.len());
         for (p, d) in pxs.chunks_exact(2).zip(&dss) {
@@ -680,7 +682,7 @@ impl Camera {
                 Placement::CamFromWorld => "cam_from_world",
             },
         )?
-        .borrow();
+        .get();
         let (a, ab) = Self::items(points, 3, "points")?;
         check_finite(data(&a), 3, "point")?;
         let n = self.dist.count();
@@ -692,7 +694,7 @@ impl Camera {
             parts.push(("distortion", vec![2, n]));
         }
         let ow = Self::width(&parts);
-        let (tb, items) = (t.batch(py), t.items(py));
+        let (tb, items) = (t.batch(py), &t.items(py));
         let (buf, batch) = dispatch!(self, fr, |cam, C| Self::run_posed(
             py,
             items,
@@ -804,7 +806,7 @@ impl Camera {
                 Placement::CamFromWorld => "cam_from_world",
             },
         )?
-        .borrow();
+        .get();
         let (input, ib) = Self::pixels_and_depths(py, pixels, depth)?;
         let n = self.dist.count();
         let mut parts: Parts = vec![("point", vec![3])];
@@ -816,7 +818,7 @@ impl Camera {
             parts.push(("distortion", vec![3, n]));
         }
         let ow = Self::width(&parts);
-        let (tb, items) = (t.batch(py), t.items(py));
+        let (tb, items) = (t.batch(py), &t.items(py));
         let (buf, batch) = dispatch!(self, fr, |cam, C| Self::run_posed(
             py,
             items,

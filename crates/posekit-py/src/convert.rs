@@ -26,34 +26,175 @@ const CHUNK: usize = 4096;
 // Arrays in
 // ---------------------------------------------------------------------------------------
 
-/// `obj` as a C-contiguous float64 array (`np.asarray(obj, dtype=float64, order="C")`;
-/// an array that already is one is taken as it is, without a call into numpy).
-pub(crate) fn f64_array<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-        if a.is_c_contiguous() {
-            return Ok(a.clone());
+/// A float64 input array, read safely: the data of an array that only this call
+/// references (numpy's conversion of a list, of another dtype or layout), or else a private
+/// copy of the caller's array, read with atomic loads — the caller may be writing it from
+/// another thread (numpy releases the GIL in large operations; free-threaded Python has
+/// none), and reading memory while it is written is a data race, undefined behaviour in
+/// Rust, where numpy tolerates it.
+pub(crate) struct Input<'py> {
+    /// The converted array (the caller's own if it already was C-contiguous float64).
+    array: Bound<'py, PyArrayDyn<f64>>,
+    shape: Vec<usize>,
+    /// The private copy, when `array` is the caller's.
+    copy: Option<Vec<f64>>,
+}
+
+impl<'py> Input<'py> {
+    /// The data, C order.
+    pub(crate) fn data(&self) -> &[f64] {
+        match &self.copy {
+            Some(c) => c,
+            // SAFETY: `array` is C-contiguous and referenced by this call only (checked in
+            // `f64_array`), so nothing else can write it while it is read.
+            None => unsafe { self.array.as_slice() }.unwrap_or(&[]),
         }
     }
-    static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+    /// The shape, as it was when the input was read.
+    pub(crate) fn shape(&self) -> &[usize] {
+        &self.shape
+    }
+
+    /// The number of axes.
+    pub(crate) fn ndim(&self) -> usize {
+        self.shape.len()
+    }
+
+    /// The array as a Python object (for numpy calls that do not read it from Rust).
+    pub(crate) fn as_any(&self) -> &Bound<'py, PyAny> {
+        self.array.as_any()
+    }
+}
+
+const NPY_OWNDATA: i32 = 0x0004;
+const NPY_ALIGNED: i32 = 0x0100;
+
+/// numpy's flags of an array.
+fn flags(a: &Bound<'_, PyArrayDyn<f64>>) -> i32 {
+    // SAFETY: `as_array_ptr` is a valid `PyArrayObject` for the array's lifetime.
+    unsafe { (*a.as_array_ptr()).fields.flags }
+}
+
+/// `obj` as float64 (`np.asarray(obj, dtype=float64, order="C")`), read safely (see
+/// [`Input`]). Complex input is refused with SciPy's `ValueError` instead of numpy's cast
+/// that drops the imaginary part.
+pub(crate) fn f64_array<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Input<'py>> {
     let py = obj.py();
-    let asarray = ASARRAY.import(py, "numpy", "asarray")?;
-    let dtype = numpy::dtype::<f64>(py);
-    // numpy's own TypeError/ValueError for what is not numbers passes through, as in SciPy.
-    let a = asarray.call1((obj, dtype, "C"))?;
-    Ok(a.cast_into::<PyArrayDyn<f64>>()?)
+    let (array, exclusive) = match obj.cast::<PyArrayDyn<f64>>() {
+        Ok(a) if a.is_c_contiguous() && flags(a) & NPY_ALIGNED != 0 => (a.clone(), false),
+        _ => {
+            static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+            let np_asarray = ASARRAY.import(py, "numpy", "asarray")?;
+            // a complex array, or a list of complex numbers (which numpy casts, or refuses
+            // with a TypeError)
+            let converted = np_asarray.call1((obj,))?;
+            if converted
+                .getattr("dtype")?
+                .getattr("kind")?
+                .extract::<String>()?
+                == "c"
+            {
+                return Err(PyValueError::new_err(format!(
+                    "Buffer dtype mismatch, expected 'const double' but got '{}': complex \
+                     input is not a rotation (take the real part first).",
+                    converted.getattr("dtype")?.str()?
+                )));
+            }
+            let dtype = numpy::dtype::<f64>(py);
+            // numpy's own TypeError/ValueError for what is not numbers passes through.
+            let a = np_asarray.call1((converted, dtype, "C"))?;
+            let a = a.cast_into::<PyArrayDyn<f64>>()?;
+            // only this call references a new array that owns its data
+            // SAFETY: a valid object pointer, the GIL held.
+            let refs = unsafe { pyo3::ffi::Py_REFCNT(a.as_ptr()) };
+            let exclusive = refs == 1 && flags(&a) & NPY_OWNDATA != 0 && !a.is(obj);
+            (a, exclusive)
+        }
+    };
+    let shape = array.shape().to_vec();
+    let copy = if exclusive {
+        None
+    } else {
+        let mut v = vec![0.0; array.len()];
+        atomic_read(py, &array, &mut v);
+        Some(v)
+    };
+    Ok(Input { array, shape, copy })
 }
 
-/// The data of a C-contiguous array.
-pub(crate) fn data<'a>(a: &'a Bound<'_, PyArrayDyn<f64>>) -> &'a [f64] {
-    // SAFETY: the array is C-contiguous (made so by `f64_array`, or created here), and it is
-    // only read while the reference lives. A caller that mutates an input array from
-    // another thread during the call races, as with numpy's own functions.
-    unsafe { a.as_slice() }.unwrap_or(&[])
+/// Copies a C-contiguous, aligned float64 array into `out` with atomic loads (in parallel,
+/// with the GIL released, for large arrays).
+fn atomic_read(py: Python<'_>, a: &Bound<'_, PyArrayDyn<f64>>, out: &mut [f64]) {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    let n = out.len().min(a.len());
+    if n == 0 {
+        return;
+    }
+    // The address as an integer, so the closure below is Send.
+    let base = a.data() as usize;
+    let copy = |start: usize, dst: &mut [f64]| {
+        for (k, d) in dst.iter_mut().enumerate() {
+            // SAFETY: `base` is the aligned data of a C-contiguous float64 array of at least
+            // `n` elements, alive for this call (the caller holds a reference); an atomic
+            // load is defined even while another thread writes the element.
+            let bits =
+                unsafe { &*((base as *const AtomicU64).add(start + k)) }.load(Ordering::Relaxed);
+            *d = f64::from_bits(bits);
+        }
+    };
+    if n < 1 << 16 {
+        copy(0, &mut out[..n]);
+    } else {
+        py.detach(|| {
+            out[..n]
+                .par_chunks_mut(1 << 15)
+                .enumerate()
+                .for_each(|(c, d)| copy(c << 15, d));
+        });
+    }
 }
 
-/// The shape of an array.
-pub(crate) fn shape_of(a: &Bound<'_, PyArrayDyn<f64>>) -> Vec<usize> {
+/// Copies the caller's array `src` into the fresh array `dst` (same size) with atomic loads.
+pub(crate) fn atomic_copy(
+    py: Python<'_>,
+    src: &Bound<'_, PyArrayDyn<f64>>,
+    dst: &Bound<'_, PyArrayDyn<f64>>,
+) {
+    let mut dst = dst.clone();
+    atomic_read(py, src, data_mut(&mut dst));
+}
+
+/// Writes `values` into the caller's array `dst` from element `at` on, with atomic stores.
+pub(crate) fn atomic_store(dst: &Bound<'_, PyArrayDyn<f64>>, at: usize, values: &[f64]) {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    if at + values.len() > dst.len() {
+        return;
+    }
+    let base = dst.data() as *const AtomicU64;
+    for (k, v) in values.iter().enumerate() {
+        // SAFETY: in bounds (checked above) of an aligned, C-contiguous float64 array
+        // (checked when it was shared); atomic stores are defined under concurrent access.
+        unsafe { &*base.add(at + k) }.store(v.to_bits(), Ordering::Relaxed);
+    }
+}
+
+/// The data of an input.
+pub(crate) fn data<'a>(a: &'a Input<'_>) -> &'a [f64] {
+    a.data()
+}
+
+/// The shape of an input.
+pub(crate) fn shape_of(a: &Input<'_>) -> Vec<usize> {
     a.shape().to_vec()
+}
+
+/// Whether `obj` is a C-contiguous, aligned float64 array (what `copy=False` can share).
+pub(crate) fn shareable<'a, 'py>(
+    obj: &'a Bound<'py, PyAny>,
+) -> Option<&'a Bound<'py, PyArrayDyn<f64>>> {
+    let a = obj.cast::<PyArrayDyn<f64>>().ok()?;
+    (a.is_c_contiguous() && flags(a) & NPY_ALIGNED != 0).then_some(a)
 }
 
 /// Formats a shape as Python prints a tuple: `(3,)`, `(2, 4)`, `()`.
@@ -504,94 +645,6 @@ pub(crate) fn scatter(dst: &mut [f64], w: usize, flat: &[usize], items: &[f64]) 
     }
 }
 
-/// A class stored as one float64 array `(..., W)` (`(W,)` for a single item): `Rotation`
-/// and `RigidTransform` share their indexing and iteration through it.
-pub(crate) trait Stored:
-    pyo3::PyClass<Frozen = pyo3::pyclass::boolean_struct::False> + Sized
-{
-    /// The Python class name ("Rotation", "RigidTransform").
-    const CLASS: &'static str;
-    /// The item width.
-    const WIDTH: usize;
-    /// The item in error messages ("rotation", "transform").
-    const NOUN: &'static str;
-    /// The storage.
-    fn storage(&self) -> &Py<PyArrayDyn<f64>>;
-    /// An object over a storage array.
-    fn from_storage(a: Bound<'_, PyArrayDyn<f64>>) -> Self;
-}
-
-/// `obj[indexer]`: numpy indexing on the batch axes.
-pub(crate) fn get_item<T: Stored>(
-    this: &T,
-    py: Python<'_>,
-    indexer: &Bound<'_, PyAny>,
-) -> PyResult<T> {
-    let a = this.storage().bind(py);
-    if a.ndim() == 1 {
-        return Err(not_subscriptable::<T>());
-    }
-    let shape = a.shape();
-    let (sel, flat) = select(&shape[..shape.len() - 1], indexer)?;
-    Ok(T::from_storage(gather(py, data(a), T::WIDTH, &sel, &flat)))
-}
-
-/// `obj[indexer] = value` (`value` broadcast to the selection).
-pub(crate) fn set_item<T: Stored>(
-    slf: &Bound<'_, T>,
-    indexer: &Bound<'_, PyAny>,
-    value: &Bound<'_, PyAny>,
-) -> PyResult<()> {
-    let py = slf.py();
-    let value = value
-        .cast::<T>()
-        .map_err(|_| type_error(format!("value must be a {} object", T::CLASS)))?;
-    // Read everything first (value may be self), then take the exclusive borrow: a
-    // method of this object running in another thread (GIL released) makes this a
-    // RuntimeError instead of a data race.
-    let batch = {
-        let me = slf.borrow();
-        let a = me.storage().bind(py);
-        if a.ndim() == 1 {
-            return Err(not_subscriptable::<T>());
-        }
-        let shape = a.shape();
-        shape[..shape.len() - 1].to_vec()
-    };
-    let (shape, flat) = select(&batch, indexer)?;
-    let source = value.borrow().storage().bind(py).clone();
-    let items = broadcast_items(py, source.as_any(), T::WIDTH, &shape)?;
-    let me = slf.try_borrow_mut()?;
-    let mut storage = me.storage().bind(py).clone();
-    scatter(data_mut(&mut storage), T::WIDTH, &flat, &items);
-    Ok(())
-}
-
-/// `iter(obj)`: `map(obj.__getitem__, range(len(obj)))`.
-pub(crate) fn iterate<'py, T: Stored>(slf: &Bound<'py, T>) -> PyResult<Bound<'py, PyAny>> {
-    let py = slf.py();
-    let n = {
-        let me = slf.borrow();
-        let a = me.storage().bind(py);
-        if a.ndim() == 1 {
-            return Err(PyTypeError::new_err(format!(
-                "Single {} is not iterable.",
-                T::NOUN
-            )));
-        }
-        a.shape()[0]
-    };
-    let builtins = py.import("builtins")?;
-    let range = builtins.getattr("range")?.call1((n,))?;
-    builtins
-        .getattr("map")?
-        .call1((slf.as_any().getattr("__getitem__")?, range))
-}
-
-fn not_subscriptable<T: Stored>() -> PyErr {
-    PyTypeError::new_err(format!("Single {} is not subscriptable.", T::NOUN))
-}
-
 // ---------------------------------------------------------------------------------------
 // Arguments
 // ---------------------------------------------------------------------------------------
@@ -599,21 +652,28 @@ fn not_subscriptable<T: Stored>() -> PyErr {
 /// A batch shape from SciPy's `num` / `shape` pair (`identity`, `random`): neither gives a
 /// single item (shape `()`), `num` a stack of `num`, `shape` an int or a tuple of ints.
 pub(crate) fn num_or_shape(
-    num: Option<usize>,
+    num: Option<isize>,
     shape: Option<&Bound<'_, PyAny>>,
-    what: &str,
+    conjunction: &str,
 ) -> PyResult<Option<Vec<usize>>> {
-    match (num, shape) {
+    let size = |n: isize| {
+        usize::try_from(n).map_err(|_| PyValueError::new_err("negative dimensions are not allowed"))
+    };
+    match (num, shape.filter(|s| !s.is_none())) {
         (Some(_), Some(_)) => Err(PyValueError::new_err(format!(
-            "Only one of `num` or `shape` can be specified{what}."
+            "Only one of `num` {conjunction} `shape` can be specified."
         ))),
-        (Some(n), None) => Ok(Some(vec![n])),
+        (Some(n), None) => Ok(Some(vec![size(n)?])),
         (None, None) => Ok(None),
         (None, Some(s)) => {
-            if let Ok(n) = s.extract::<usize>() {
-                Ok(Some(vec![n]))
+            if let Ok(n) = s.extract::<isize>() {
+                Ok(Some(vec![size(n)?]))
             } else if let Ok(t) = s.cast::<PyTuple>() {
-                Ok(Some(t.extract::<Vec<usize>>()?))
+                let dims: Vec<isize> = t.extract()?;
+                dims.into_iter()
+                    .map(size)
+                    .collect::<PyResult<_>>()
+                    .map(Some)
             } else {
                 Err(PyValueError::new_err(
                     "`shape` must be an int or a tuple of ints or None.",
@@ -738,7 +798,7 @@ impl Groups {
         static BROADCAST: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
         let b = BROADCAST
             .import(py, "numpy", "broadcast_to")?
-            .call1((&wa, PyTuple::new(py, batch)?))
+            .call1((wa.as_any(), PyTuple::new(py, batch)?))
             .map_err(|_| {
                 PyValueError::new_err(format!(
                     "Expected `weights` to be broadcastable to rotation shape, got shape {} \

@@ -3,8 +3,7 @@
 //! this is the generalisation SciPy uses (Bernardes & Viollet 2022, §3), with posekit's
 //! gimbal-lock test (the lost pair below half an ulp, not SciPy's 1e-7 band).
 
-use crate::convert::{data, shape_of};
-use numpy::PyArrayDyn;
+use crate::convert::{data, shape_of, Input};
 use posekit::{AxisAngle, Error, Quat, Vector3};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -24,10 +23,7 @@ pub(crate) fn parse_order(order: &str) -> PyResult<bool> {
 
 /// The axes `(3,)` or `(k, 3)`, normalised and checked (consecutive ones orthogonal to
 /// 1e-7, as SciPy); `exactly_three` for `as_davenport`.
-pub(crate) fn parse_axes(
-    a: &Bound<'_, PyArrayDyn<f64>>,
-    exactly_three: bool,
-) -> PyResult<Vec<Vector3>> {
+pub(crate) fn parse_axes(a: &Input<'_>, exactly_three: bool) -> PyResult<Vec<Vector3>> {
     let shape = shape_of(a);
     if shape.last() != Some(&3) {
         return Err(PyValueError::new_err("Axes must be vectors of length 3."));
@@ -49,9 +45,7 @@ pub(crate) fn parse_axes(
 
 /// Per-rotation axes `(..., k, 3)` (SciPy 1.17's `from_davenport`): the batch shape, `k`,
 /// and every set normalised and checked, back to back (`3k` values per set).
-pub(crate) fn parse_axes_batch(
-    a: &Bound<'_, PyArrayDyn<f64>>,
-) -> PyResult<(Vec<usize>, usize, Vec<f64>)> {
+pub(crate) fn parse_axes_batch(a: &Input<'_>) -> PyResult<(Vec<usize>, usize, Vec<f64>)> {
     let shape = shape_of(a);
     if shape.last() != Some(&3) {
         return Err(PyValueError::new_err("Axes must be vectors of length 3."));

@@ -14,6 +14,7 @@
 //! | `davenport.rs` | Davenport angles for `Rotation.from_davenport` / `as_davenport` |
 //! | `convert.rs` | arrays in and out, shapes, broadcasting, the batch loop, errors |
 
+mod batch_class;
 mod camera;
 mod convert;
 mod davenport;
@@ -23,6 +24,7 @@ mod rigid;
 mod rotation;
 mod slerp;
 mod spline;
+mod storage;
 
 use pyo3::prelude::*;
 

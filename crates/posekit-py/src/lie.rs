@@ -9,7 +9,7 @@
 
 use crate::convert::{
     broadcast_shapes, check_finite, data, data_mut, f64_array, fmt_shape, map_infallible,
-    map_items, new_array, shape_of, try_map_broadcast, type_error, value_error, with_tail,
+    map_items, new_array, shape_of, try_map_broadcast, type_error, value_error, with_tail, Input,
 };
 use crate::rigid::{pose, put_pose, RigidTransform};
 use crate::rotation::{put_quat, quat, Rotation};
@@ -28,7 +28,7 @@ fn read_items<'py>(
     obj: &Bound<'py, PyAny>,
     tail: &[usize],
     name: &str,
-) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Vec<usize>)> {
+) -> PyResult<(Input<'py>, Vec<usize>)> {
     let a = f64_array(obj)?;
     let shape = shape_of(&a);
     let k = tail.len();
@@ -187,9 +187,9 @@ fn so3_log<'py>(
     py: Python<'py>,
     rotation: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let r = rotation_arg(rotation, "rotation")?.borrow();
+    let r = rotation_arg(rotation, "rotation")?.get();
     let mut out = new_array(py, &with_tail(&r.batch(py), &[3]));
-    map_infallible(py, r.quats(py), 4, data_mut(&mut out), 3, |x, o| {
+    map_infallible(py, &r.quats(py), 4, data_mut(&mut out), 3, |x, o| {
         let v = quat(x).log();
         o.copy_from_slice(&[v.x, v.y, v.z]);
     });
@@ -269,9 +269,9 @@ fn so3_adjoint<'py>(
     py: Python<'py>,
     rotation: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let r = rotation_arg(rotation, "rotation")?.borrow();
+    let r = rotation_arg(rotation, "rotation")?.get();
     let mut out = new_array(py, &with_tail(&r.batch(py), &[3, 3]));
-    map_infallible(py, r.quats(py), 4, data_mut(&mut out), 9, |x, o| {
+    map_infallible(py, &r.quats(py), 4, data_mut(&mut out), 9, |x, o| {
         put_matrix(&quat(x).adjoint(), o);
     });
     Ok(out)
@@ -285,7 +285,7 @@ fn so3_rplus(
     rotation: &Bound<'_, PyAny>,
     rotvec: &Bound<'_, PyAny>,
 ) -> PyResult<Rotation> {
-    let r = rotation_arg(rotation, "rotation")?.borrow();
+    let r = rotation_arg(rotation, "rotation")?.get();
     let (a, tb) = read_items(rotvec, &[3], "rotvec")?;
     check_finite(data(&a), 3, "rotation vector")?;
     let rb = r.batch(py);
@@ -293,7 +293,7 @@ fn so3_rplus(
     let mut out = new_array(py, &with_tail(&batch, &[4]));
     let _ = try_map_broadcast::<std::convert::Infallible, _>(
         py,
-        (r.quats(py), &rb, 4),
+        (&r.quats(py), &rb, 4),
         (data(&a), &tb, 3),
         data_mut(&mut out),
         &batch,
@@ -314,15 +314,15 @@ fn so3_rminus<'py>(
     a: &Bound<'py, PyAny>,
     b: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let ra = rotation_arg(a, "a")?.borrow();
-    let rb = rotation_arg(b, "b")?.borrow();
+    let ra = rotation_arg(a, "a")?.get();
+    let rb = rotation_arg(b, "b")?.get();
     let (sa, sb) = (ra.batch(py), rb.batch(py));
     let batch = broadcast(&sa, &sb)?;
     let mut out = new_array(py, &with_tail(&batch, &[3]));
     let _ = try_map_broadcast::<std::convert::Infallible, _>(
         py,
-        (ra.quats(py), &sa, 4),
-        (rb.quats(py), &sb, 4),
+        (&ra.quats(py), &sa, 4),
+        (&rb.quats(py), &sb, 4),
         data_mut(&mut out),
         &batch,
         3,
@@ -369,9 +369,9 @@ fn se3_log<'py>(
     py: Python<'py>,
     transform: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let t = transform_arg(transform, "transform")?.borrow();
+    let t = transform_arg(transform, "transform")?.get();
     let mut out = new_array(py, &with_tail(&t.batch(py), &[6]));
-    map_infallible(py, t.items(py), 7, data_mut(&mut out), 6, |x, o| {
+    map_infallible(py, &t.items(py), 7, data_mut(&mut out), 6, |x, o| {
         o.copy_from_slice(&pose(x).log());
     });
     Ok(out)
@@ -460,9 +460,9 @@ fn se3_adjoint<'py>(
     py: Python<'py>,
     transform: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let t = transform_arg(transform, "transform")?.borrow();
+    let t = transform_arg(transform, "transform")?.get();
     let mut out = new_array(py, &with_tail(&t.batch(py), &[6, 6]));
-    map_infallible(py, t.items(py), 7, data_mut(&mut out), 36, |x, o| {
+    map_infallible(py, &t.items(py), 7, data_mut(&mut out), 36, |x, o| {
         put_matrix(&pose(x).adjoint(), o);
     });
     Ok(out)
@@ -476,7 +476,7 @@ fn se3_rplus(
     transform: &Bound<'_, PyAny>,
     tangent: &Bound<'_, PyAny>,
 ) -> PyResult<RigidTransform> {
-    let t = transform_arg(transform, "transform")?.borrow();
+    let t = transform_arg(transform, "transform")?.get();
     let (a, ab) = read_items(tangent, &[6], "tangent")?;
     check_finite(data(&a), 6, "tangent")?;
     let tb = t.batch(py);
@@ -484,7 +484,7 @@ fn se3_rplus(
     let mut out = new_array(py, &with_tail(&batch, &[7]));
     let _ = try_map_broadcast::<std::convert::Infallible, _>(
         py,
-        (t.items(py), &tb, 7),
+        (&t.items(py), &tb, 7),
         (data(&a), &ab, 6),
         data_mut(&mut out),
         &batch,
@@ -505,15 +505,15 @@ fn se3_rminus<'py>(
     a: &Bound<'py, PyAny>,
     b: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let ta = transform_arg(a, "a")?.borrow();
-    let tb = transform_arg(b, "b")?.borrow();
+    let ta = transform_arg(a, "a")?.get();
+    let tb = transform_arg(b, "b")?.get();
     let (sa, sb) = (ta.batch(py), tb.batch(py));
     let batch = broadcast(&sa, &sb)?;
     let mut out = new_array(py, &with_tail(&batch, &[6]));
     let _ = try_map_broadcast::<std::convert::Infallible, _>(
         py,
-        (ta.items(py), &sa, 7),
-        (tb.items(py), &sb, 7),
+        (&ta.items(py), &sa, 7),
+        (&tb.items(py), &sb, 7),
         data_mut(&mut out),
         &batch,
         6,

@@ -93,7 +93,7 @@ fn read_rows<P: Row>(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<P>> {
                 "a RigidTransform gives 3D poses; this graph is 2D: pass an (n, 3) array",
             ));
         }
-        let t = t.borrow();
+        let t = t.get();
         let py = obj.py();
         let b = t.batch(py);
         if b != [n] {

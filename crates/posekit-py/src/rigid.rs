@@ -3,13 +3,15 @@
 //! Stored as `(..., 7)`: the unit quaternion `[x, y, z, w]` and the translation, not as
 //! SciPy's 4×4 matrices; `as_matrix` computes the matrices.
 
+use crate::batch_class::{batch_class_methods, copy_items, Stored};
 use crate::convert::{
-    broadcast_shapes, data, data_mut, f64_array, fmt_shape, gather, get_item, iterate,
-    map_broadcast, map_infallible, map_items, new_array, num_or_shape, set_item, shape_of,
-    type_error, value_error, with_tail, Groups, Stored,
+    broadcast_shapes, data, data_mut, f64_array, fmt_shape, gather, map_broadcast, map_infallible,
+    map_items, new_array, num_or_shape, shape_of, shareable, type_error, value_error, with_tail,
+    Groups, Input,
 };
 use crate::rotation::{compose, put_quat, quat, Rotation};
-use numpy::{PyArrayDyn, PyUntypedArrayMethods};
+use crate::storage::{Snapshot, Storage};
+use numpy::PyArrayDyn;
 use posekit::{Error, Pose3, Quat, Rot3, Vector3};
 use pyo3::exceptions::{PyNotImplementedError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -17,10 +19,63 @@ use pyo3::types::PyTuple;
 
 /// Rigid transforms (rotation and translation) in 3D (SciPy 1.17's
 /// `scipy.spatial.transform.RigidTransform`): `apply(p) = R p + t`.
-#[pyclass(module = "posekit", name = "RigidTransform")]
+#[pyclass(module = "posekit", name = "RigidTransform", frozen)]
 pub struct RigidTransform {
     /// `(..., 7)`: quaternion (scalar last) and translation; `(7,)` for a single transform.
-    raw: Py<PyArrayDyn<f64>>,
+    raw: Storage,
+    /// With `normalize=False`, SciPy keeps the matrices as given (the caller's own array with
+    /// `copy=False`) and `as_matrix` returns them: `(..., 4, 4)`. The items are then read
+    /// from them (afresh at every snapshot when they are the caller's).
+    matrices: Option<Storage>,
+}
+
+/// The item of a 4×4 matrix (row-major) read without projecting its block (SciPy's
+/// `normalize=False`: the caller says it is a rotation).
+fn item_of_matrix(x: &[f64], o: &mut [f64]) {
+    let rows = [[x[0], x[1], x[2]], [x[4], x[5], x[6]], [x[8], x[9], x[10]]];
+    let q = Rot3::from_rows_unchecked(rows).to_quat();
+    put_pose(Pose3::from_parts(q, Vector3::new(x[3], x[7], x[11])), o);
+}
+
+/// The pose of a dual quaternion `[real, dual]` (each scalar last) with SciPy's
+/// normalisation (see `RigidTransform.from_dual_quat`): t = 2 vec(d ⊗ r*).
+fn pose_of_dual_quat(r: [f64; 4], d: [f64; 4]) -> Result<Pose3, Error> {
+    let naive = r.iter().map(|v| v * v).sum::<f64>();
+    let (real, d) = if naive == 0.0 {
+        (Quat::IDENTITY, d)
+    } else {
+        let real = Quat::from_array(r)?;
+        // 1/‖r‖ without overflow: ‖r‖ = r·r̂ with r̂ the exactly normalised r
+        let norm = r
+            .iter()
+            .zip(real.to_array())
+            .map(|(a, b)| a * b)
+            .sum::<f64>();
+        (real, d.map(|v| v / norm))
+    };
+    let q = real.to_array();
+    let along = q.iter().zip(&d).map(|(a, b)| a * b).sum::<f64>();
+    let d = Quat::from_xyzw_unchecked(
+        d[0] - along * q[0],
+        d[1] - along * q[1],
+        d[2] - along * q[2],
+        d[3] - along * q[3],
+    );
+    let t = (d * real.inverse()).to_array();
+    let t = Vector3::new(2.0 * t[0], 2.0 * t[1], 2.0 * t[2]);
+    if !(t.x.is_finite() && t.y.is_finite() && t.z.is_finite()) {
+        return Err(Error::NonFinite {
+            what: "translation (the dual part overflows)",
+        });
+    }
+    Ok(Pose3::from_parts(real, t))
+}
+
+/// The 4×4 matrix (row-major) of an item.
+fn matrix_of_item(x: &[f64], o: &mut [f64]) {
+    for (o, r) in o.chunks_exact_mut(4).zip(pose(x).to_homogeneous()) {
+        o.copy_from_slice(&r);
+    }
 }
 
 /// The pose of a stored item `[qx, qy, qz, qw, tx, ty, tz]`.
@@ -40,22 +95,24 @@ pub(crate) fn put_pose(p: Pose3, o: &mut [f64]) {
 impl RigidTransform {
     /// Wraps a `(..., 7)` array that this crate owns.
     pub(crate) fn wrap(a: Bound<'_, PyArrayDyn<f64>>) -> Self {
-        Self { raw: a.unbind() }
+        Self {
+            raw: Storage::own(a, 1),
+            matrices: None,
+        }
     }
 
-    /// The stored items, flat.
-    pub(crate) fn items<'a>(&'a self, py: Python<'a>) -> &'a [f64] {
-        data(self.raw.bind(py))
+    /// The stored items (a snapshot: see `storage`).
+    pub(crate) fn items(&self, py: Python<'_>) -> Snapshot {
+        Stored::snapshot(self, py)
     }
 
     /// The batch shape (`[]` for a single transform).
     pub(crate) fn batch(&self, py: Python<'_>) -> Vec<usize> {
-        let s = self.raw.bind(py).shape();
-        s[..s.len() - 1].to_vec()
+        self.items(py).batch().to_vec()
     }
 
     fn is_single(&self, py: Python<'_>) -> bool {
-        self.raw.bind(py).ndim() == 1
+        self.items(py).is_single()
     }
 
     /// A transform of batch shape `batch` with every item computed by `f(input item,
@@ -83,7 +140,7 @@ impl RigidTransform {
     {
         let mut out = new_array(py, &with_tail(&self.batch(py), tail));
         let w = tail.iter().product();
-        map_infallible(py, self.items(py), 7, data_mut(&mut out), w, |x, o| {
+        map_infallible(py, &self.items(py), 7, data_mut(&mut out), w, |x, o| {
             f(pose(x), o)
         });
         out
@@ -93,13 +150,13 @@ impl RigidTransform {
         obj: &Bound<'py, PyAny>,
         w: usize,
         msg: impl Fn(&[usize]) -> String,
-    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Vec<usize>)> {
+    ) -> PyResult<(Input<'py>, Vec<usize>)> {
         let a = f64_array(obj)?;
         let shape = shape_of(&a);
         if shape.last() != Some(&w) {
             return Err(PyValueError::new_err(msg(&shape)));
         }
-        Ok((a.clone(), shape[..shape.len() - 1].to_vec()))
+        Ok((a, shape[..shape.len() - 1].to_vec()))
     }
 
     fn rotation_arg<'a, 'py>(r: &'a Bound<'py, PyAny>) -> PyResult<&'a Bound<'py, Rotation>> {
@@ -120,15 +177,40 @@ impl Stored for RigidTransform {
     const CLASS: &'static str = "RigidTransform";
     const WIDTH: usize = 7;
     const NOUN: &'static str = "transform";
-    fn storage(&self) -> &Py<PyArrayDyn<f64>> {
+    const NO_LEN: &'static str = "Single transform has no len";
+    fn storage(&self) -> &Storage {
         &self.raw
     }
     fn from_storage(a: Bound<'_, PyArrayDyn<f64>>) -> Self {
         Self::wrap(a)
     }
+    fn snapshot(&self, py: Python<'_>) -> Snapshot {
+        let Some(m) = self
+            .matrices
+            .as_ref()
+            .filter(|m| m.shared_array(py).is_some())
+        else {
+            return self.raw.snapshot(py);
+        };
+        // the caller's matrices, as they are now
+        let m = m.snapshot(py);
+        let mut out = new_array(py, &with_tail(&m.shape()[..m.shape().len() - 2], &[7]));
+        map_infallible(py, &m, 16, data_mut(&mut out), 7, item_of_matrix);
+        Storage::own(out, 1).snapshot(py)
+    }
+    fn write(&self, py: Python<'_>, flat: &[usize], items: &[f64]) {
+        self.raw.write(py, 7, flat, items);
+        if let Some(m) = &self.matrices {
+            let mut matrices = vec![0.0; items.len() / 7 * 16];
+            for (o, x) in matrices.chunks_exact_mut(16).zip(items.chunks_exact(7)) {
+                matrix_of_item(x, o);
+            }
+            m.write(py, 16, flat, &matrices);
+        }
+    }
 }
 
-#[pymethods]
+batch_class_methods! {
 impl RigidTransform {
     /// `RigidTransform(matrix, normalize=True, copy=True)` from 4×4 matrices `(..., 4, 4)`
     /// whose last row is exactly `[0, 0, 0, 1]`; the rotation block is replaced by its
@@ -141,7 +223,6 @@ impl RigidTransform {
         normalize: bool,
         copy: bool,
     ) -> PyResult<Self> {
-        let _ = copy;
         let a = f64_array(matrix)?;
         let shape = shape_of(&a);
         let n = shape.len();
@@ -163,13 +244,30 @@ impl RigidTransform {
                 x[0], x[1], x[2], x[3]
             )));
         }
-        Self::build(py, &shape[..n - 2], m, 16, move |x, o| {
-            let rows = [[x[0], x[1], x[2]], [x[4], x[5], x[6]], [x[8], x[9], x[10]]];
-            let q = if normalize {
-                Quat::from_matrix_with_tolerance(rows, f64::INFINITY)?
-            } else {
-                Rot3::from_rows_unchecked(rows).to_quat()
+        if let Some(i) = m.chunks_exact(16).position(|x| !x.iter().all(|v| v.is_finite())) {
+            return Err(value_error(
+                Error::NonFinite { what: "matrix" },
+                i,
+                m.len() / 16,
+            ));
+        }
+        let batch = &shape[..n - 2];
+        if !normalize {
+            // SciPy keeps the matrices as given: the caller's own array with `copy=False`
+            let mut items = new_array(py, &with_tail(batch, &[7]));
+            map_infallible(py, m, 16, data_mut(&mut items), 7, item_of_matrix);
+            let matrices = match shareable(matrix).filter(|_| !copy) {
+                Some(user) => Storage::shared(user.clone(), 2),
+                None => Storage::own(input_copy(py, &a), 2),
             };
+            return Ok(Self {
+                raw: Storage::own(items, 1),
+                matrices: Some(matrices),
+            });
+        }
+        Self::build(py, batch, m, 16, move |x, o| {
+            let rows = [[x[0], x[1], x[2]], [x[4], x[5], x[6]], [x[8], x[9], x[10]]];
+            let q = Quat::from_matrix_with_tolerance(rows, f64::INFINITY)?;
             put_pose(Pose3::from_parts(q, Vector3::new(x[3], x[7], x[11])), o);
             Ok(())
         })
@@ -184,8 +282,8 @@ impl RigidTransform {
     /// A pure rotation.
     #[staticmethod]
     fn from_rotation(py: Python<'_>, rotation: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let r = Self::rotation_arg(rotation)?.borrow();
-        Self::build(py, &r.batch(py), r.quats(py), 4, |x, o| {
+        let r = Self::rotation_arg(rotation)?.get();
+        Self::build(py, &r.batch(py), &r.quats(py), 4, |x, o| {
             put_pose(Pose3::from_rotation(quat(x)), o);
             Ok(())
         })
@@ -218,7 +316,7 @@ impl RigidTransform {
         translation: &Bound<'_, PyAny>,
         rotation: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
-        let r = Self::rotation_arg(rotation)?.borrow();
+        let r = Self::rotation_arg(rotation)?.get();
         let (t, tb) = Self::input(translation, 3, |s| {
             format!(
                 "Expected `translation` to have shape (..., 3), got {}.",
@@ -239,7 +337,7 @@ impl RigidTransform {
             data(&t),
             &tb,
             3,
-            r.quats(py),
+            &r.quats(py),
             &rb,
             4,
             data_mut(&mut out),
@@ -277,8 +375,10 @@ impl RigidTransform {
         })
     }
 
-    /// From unit dual quaternions `(..., 8)` `[real, dual]` (normalised as SciPy does; a
-    /// zero real part raises `ValueError`, where SciPy silently returns the identity).
+    /// From dual quaternions `(..., 8)` `[real, dual]`, normalised as SciPy does: a real
+    /// part of zero norm (as SciPy computes it, so also one below ~1e-154) is the identity,
+    /// any other is scaled to unit norm with the dual part, whose component along the real
+    /// part is then removed.
     #[staticmethod]
     #[pyo3(signature = (dual_quat, *, scalar_first = false))]
     fn from_dual_quat(
@@ -288,17 +388,20 @@ impl RigidTransform {
     ) -> PyResult<Self> {
         let (a, batch) = Self::input(dual_quat, 8, |s| {
             format!(
-                "Expected `dual_quat` to have shape (8,), or (N, 8), got {}.",
+                "Expected `dual_quat` to have shape (..., 8), got {}.",
                 fmt_shape(s)
             )
         })?;
         Self::build(py, &batch, data(&a), 8, move |x, o| {
-            let d: [f64; 8] = if scalar_first {
-                [x[1], x[2], x[3], x[0], x[5], x[6], x[7], x[4]]
+            if !x.iter().all(|v| v.is_finite()) {
+                return Err(Error::NonFinite { what: "dual quaternion" });
+            }
+            let (r, d) = if scalar_first {
+                ([x[1], x[2], x[3], x[0]], [x[5], x[6], x[7], x[4]])
             } else {
-                [x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]]
+                ([x[0], x[1], x[2], x[3]], [x[4], x[5], x[6], x[7]])
             };
-            put_pose(Pose3::from_dual_quat(d)?, o);
+            put_pose(pose_of_dual_quat(r, d)?, o);
             Ok(())
         })
     }
@@ -308,10 +411,10 @@ impl RigidTransform {
     #[pyo3(signature = (num = None, *, shape = None))]
     fn identity(
         py: Python<'_>,
-        num: Option<usize>,
+        num: Option<isize>,
         shape: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let batch = num_or_shape(num, shape, "")?.unwrap_or_default();
+        let batch = num_or_shape(num, shape, "and")?.unwrap_or_default();
         Self::build(py, &batch, &[], 0, |_, o| {
             put_pose(Pose3::IDENTITY, o);
             Ok(())
@@ -322,11 +425,11 @@ impl RigidTransform {
     #[staticmethod]
     fn concatenate(py: Python<'_>, transforms: &Bound<'_, PyAny>) -> PyResult<Self> {
         if let Ok(t) = transforms.cast::<RigidTransform>() {
-            let t = t.borrow();
+            let t = t.get();
             let n = t.items(py).len() / 7;
             return Ok(Self::wrap(gather(
                 py,
-                t.items(py),
+                &t.items(py),
                 7,
                 &t.batch(py),
                 &(0..n).collect::<Vec<_>>(),
@@ -340,7 +443,7 @@ impl RigidTransform {
             let t = x
                 .cast::<RigidTransform>()
                 .map_err(|_| type_error("input must contain RigidTransform objects only"))?;
-            let t = t.borrow();
+            let t = t.get();
             let b = t.batch(py);
             let tail = if b.is_empty() {
                 vec![]
@@ -353,7 +456,7 @@ impl RigidTransform {
                 ));
             }
             n += b.first().copied().unwrap_or(1);
-            all.extend_from_slice(t.items(py));
+            all.extend_from_slice(&t.items(py));
         }
         let shape = with_tail(&[n], &inner.unwrap_or_default());
         let mut out = new_array(py, &with_tail(&shape, &[7]));
@@ -383,7 +486,7 @@ impl RigidTransform {
         let groups = Groups::new(py, &batch, weights, axis)?;
         let rotations = self.rotation(py);
         let means = rotations.group_means(py, &groups)?;
-        let items = self.items(py);
+        let items = &self.items(py);
         let mut out = new_array(py, &with_tail(&groups.out_batch, &[7]));
         for ((o, g), q) in data_mut(&mut out)
             .chunks_exact_mut(7)
@@ -403,11 +506,13 @@ impl RigidTransform {
 
     /// The 4×4 homogeneous matrices `(..., 4, 4)`.
     fn as_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
-        self.map_out(py, &[4, 4], |p, o| {
-            for (o, r) in o.chunks_exact_mut(4).zip(p.to_homogeneous()) {
-                o.copy_from_slice(&r);
-            }
-        })
+        if let Some(m) = &self.matrices {
+            return copy_items(py, &m.snapshot(py));
+        }
+        let s = self.items(py);
+        let mut out = new_array(py, &with_tail(s.batch(), &[4, 4]));
+        map_infallible(py, &s, 7, data_mut(&mut out), 16, matrix_of_item);
+        out
     }
 
     /// `(translation, rotation)`.
@@ -452,7 +557,7 @@ impl RigidTransform {
         let Ok(other) = other.cast::<RigidTransform>() else {
             return Ok(py.NotImplemented());
         };
-        let other = other.borrow();
+        let other = other.get();
         let (a, b) = (self.batch(py), other.batch(py));
         let Some(out_b) = broadcast_shapes(&a, &b) else {
             let one = |s: Vec<usize>| if s.is_empty() { vec![1] } else { s };
@@ -465,10 +570,10 @@ impl RigidTransform {
         let mut out = new_array(py, &with_tail(&out_b, &[7]));
         map_broadcast(
             py,
-            self.items(py),
+            &self.items(py),
             &a,
             7,
-            other.items(py),
+            &other.items(py),
             &b,
             7,
             data_mut(&mut out),
@@ -502,7 +607,7 @@ impl RigidTransform {
             return Err(PyValueError::new_err("Array exponent must be a scalar"));
         }
         let n = nv[0];
-        Self::build(py, &self.batch(py), self.items(py), 7, move |x, o| {
+        Self::build(py, &self.batch(py), &self.items(py), 7, move |x, o| {
             let p = pose(x);
             let r = if n == 0.0 {
                 Pose3::IDENTITY
@@ -574,7 +679,7 @@ impl RigidTransform {
             };
             o.copy_from_slice(&[y.x, y.y, y.z]);
         };
-        let items = self.items(py);
+        let items = &self.items(py);
         if items.len() == 7 {
             let m = transform(items);
             map_infallible(py, data(&v), 3, data_mut(&mut out), 3, |p, o| {
@@ -624,63 +729,6 @@ impl RigidTransform {
         out
     }
 
-    /// True for a single transform.
-    #[getter]
-    fn single(&self, py: Python<'_>) -> bool {
-        self.is_single(py)
-    }
-
-    /// The batch shape (`()` for a single transform).
-    #[getter]
-    fn shape<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        PyTuple::new(py, self.batch(py))
-    }
-
-    fn __bool__(&self) -> bool {
-        true
-    }
-
-    fn __len__(&self, py: Python<'_>) -> PyResult<usize> {
-        if self.is_single(py) {
-            return Err(PyTypeError::new_err("Single transform has no len"));
-        }
-        Ok(self.batch(py)[0])
-    }
-
-    /// The transforms `indexer` selects (numpy indexing on the batch axes).
-    fn __getitem__(&self, py: Python<'_>, indexer: &Bound<'_, PyAny>) -> PyResult<Self> {
-        get_item(self, py, indexer)
-    }
-
-    /// Sets the transforms `indexer` selects to `value` (broadcast).
-    fn __setitem__(
-        slf: &Bound<'_, Self>,
-        indexer: &Bound<'_, PyAny>,
-        value: &Bound<'_, PyAny>,
-    ) -> PyResult<()> {
-        set_item(slf, indexer, value)
-    }
-
-    fn __iter__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
-        iterate(slf)
-    }
-
-    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        let m = self.as_matrix(py).repr()?.to_string();
-        let lines: Vec<String> = m
-            .lines()
-            .enumerate()
-            .map(|(i, l)| {
-                if i == 0 {
-                    l.to_string()
-                } else {
-                    format!("{}{l}", " ".repeat(27))
-                }
-            })
-            .collect();
-        Ok(format!("RigidTransform.from_matrix({})", lines.join("\n")))
-    }
-
     /// Rebuilds a transform from its `(..., 7)` storage (for pickling).
     #[staticmethod]
     fn _from_raw(py: Python<'_>, raw: &Bound<'_, PyAny>) -> PyResult<Self> {
@@ -691,17 +739,17 @@ impl RigidTransform {
         })
     }
 
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
-        let py = slf.py();
-        let me = slf.borrow();
-        let raw = gather(
-            py,
-            me.items(py),
-            7,
-            &me.batch(py),
-            &(0..me.items(py).len() / 7).collect::<Vec<_>>(),
-        );
-        let f = slf.get_type().getattr("_from_raw")?;
-        PyTuple::new(py, [f, PyTuple::new(py, [raw])?.into_any()])
+    /// The 4×4 matrices `(..., 4, 4)` (a copy; SciPy's private attribute).
+    #[getter]
+    fn _matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        self.as_matrix(py)
     }
+}
+}
+
+/// A fresh array with the data of an input (its own copy).
+fn input_copy<'py>(py: Python<'py>, a: &Input<'_>) -> Bound<'py, PyArrayDyn<f64>> {
+    let mut out = new_array(py, a.shape());
+    data_mut(&mut out).copy_from_slice(a.data());
+    out
 }

@@ -1,11 +1,13 @@
 //! `posekit.Rotation`: SciPy 1.17's `Rotation`, on posekit's exact conversions.
 
+use crate::batch_class::{batch_class_methods, copy_items, Stored};
 use crate::convert::{
-    broadcast_shapes, data, data_mut, f64_array, f64_scalar, fmt_shape, gather, get_item, iterate,
-    map_broadcast, map_chunks, map_infallible, map_items, new_array, num_or_shape, plain_error,
-    set_item, shape_of, try_map_broadcast, type_error, value_error, with_tail, Groups, Stored,
+    broadcast_shapes, data, data_mut, f64_array, f64_scalar, fmt_shape, gather, map_broadcast,
+    map_chunks, map_infallible, map_items, new_array, num_or_shape, plain_error, shape_of,
+    shareable, try_map_broadcast, type_error, value_error, with_tail, Groups, Input,
 };
 use crate::davenport;
+use crate::storage::{Snapshot, Storage};
 use numpy::{PyArray1, PyArrayDyn, PyUntypedArrayMethods};
 use posekit::batch::{self, Kernel};
 use posekit::{align, stats, Error, EulerSeq, Quat, Rot3, Vector3};
@@ -20,11 +22,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// A single rotation or an N-D batch of them, stored as a contiguous float64 array of
 /// quaternions `(..., 4)`, scalar last. Create with the `from_*` methods, `identity`,
 /// `random`, `concatenate` or `align_vectors`.
-#[pyclass(module = "posekit", name = "Rotation")]
+#[pyclass(module = "posekit", name = "Rotation", frozen)]
 pub struct Rotation {
     /// `(..., 4)` quaternions `[x, y, z, w]`; shape `(4,)` for a single rotation. Private:
     /// every accessor returns a copy.
-    quat: Py<PyArrayDyn<f64>>,
+    quat: Storage,
 }
 
 // ---------------------------------------------------------------------------------------
@@ -121,23 +123,24 @@ pub(crate) fn warn_gimbal_lock(py: Python<'_>) -> PyResult<()> {
 impl Rotation {
     /// Wraps a `(..., 4)` array that this crate owns.
     pub(crate) fn wrap(a: Bound<'_, PyArrayDyn<f64>>) -> Self {
-        Self { quat: a.unbind() }
+        Self {
+            quat: Storage::own(a, 1),
+        }
     }
 
-    /// The quaternions, flat.
-    pub(crate) fn quats<'a>(&'a self, py: Python<'a>) -> &'a [f64] {
-        data(self.quat.bind(py))
+    /// The quaternions (a snapshot: see `storage`).
+    pub(crate) fn quats(&self, py: Python<'_>) -> Snapshot {
+        self.quat.snapshot(py)
     }
 
     /// The batch shape (`[]` for a single rotation).
     pub(crate) fn batch(&self, py: Python<'_>) -> Vec<usize> {
-        let s = self.quat.bind(py).shape();
-        s[..s.len() - 1].to_vec()
+        self.quats(py).batch().to_vec()
     }
 
     /// True for a single rotation.
     pub(crate) fn is_single(&self, py: Python<'_>) -> bool {
-        self.quat.bind(py).ndim() == 1
+        self.quats(py).is_single()
     }
 
     /// The quaternions as posekit values.
@@ -149,9 +152,9 @@ impl Rotation {
     /// `(..., k)` (SciPy 1.17).
     fn from_davenport_batch(
         py: Python<'_>,
-        axes: &Bound<'_, PyArrayDyn<f64>>,
+        axes: &Input<'_>,
         extrinsic: bool,
-        angles: &Bound<'_, PyArrayDyn<f64>>,
+        angles: &Input<'_>,
         degrees: bool,
     ) -> PyResult<Self> {
         let (axes_batch, k, sets) = davenport::parse_axes_batch(axes)?;
@@ -230,7 +233,7 @@ impl Rotation {
     {
         let mut out = new_array(py, &with_tail(&self.batch(py), tail));
         let w = tail.iter().product();
-        map_infallible(py, self.quats(py), 4, data_mut(&mut out), w, |x, o| {
+        map_infallible(py, &self.quats(py), 4, data_mut(&mut out), w, |x, o| {
             f(quat(x), o)
         });
         out
@@ -250,7 +253,7 @@ impl Rotation {
         let mut out = new_array(py, &with_tail(&self.batch(py), tail));
         let w = tail.iter().product();
         let r: Result<(), (usize, std::convert::Infallible)> =
-            map_chunks(py, self.quats(py), 4, data_mut(&mut out), w, |x, o, _| {
+            map_chunks(py, &self.quats(py), 4, data_mut(&mut out), w, |x, o, _| {
                 f(x, o);
                 Ok(())
             });
@@ -265,7 +268,7 @@ impl Rotation {
         obj: &Bound<'py, PyAny>,
         w: usize,
         msg: impl Fn(&[usize]) -> String,
-    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Vec<usize>)> {
+    ) -> PyResult<(Input<'py>, Vec<usize>)> {
         let a = f64_array(obj)?;
         let shape = shape_of(&a);
         if shape.last() != Some(&w) {
@@ -277,7 +280,7 @@ impl Rotation {
 
     /// The chordal mean of each group of `groups` (see [`Rotation::mean`]).
     pub(crate) fn group_means(&self, py: Python<'_>, groups: &Groups) -> PyResult<Vec<Quat>> {
-        let q = self.quats(py);
+        let q = &self.quats(py);
         let sets: Vec<(Vec<Quat>, Option<Vec<f64>>)> = groups
             .members()
             .map(|g| {
@@ -324,7 +327,8 @@ impl Stored for Rotation {
     const CLASS: &'static str = "Rotation";
     const WIDTH: usize = 4;
     const NOUN: &'static str = "rotation";
-    fn storage(&self) -> &Py<PyArrayDyn<f64>> {
+    const NO_LEN: &'static str = "Single rotation has no len().";
+    fn storage(&self) -> &Storage {
         &self.quat
     }
     fn from_storage(a: Bound<'_, PyArrayDyn<f64>>) -> Self {
@@ -332,7 +336,7 @@ impl Stored for Rotation {
     }
 }
 
-#[pymethods]
+batch_class_methods! {
 impl Rotation {
     /// `Rotation(quat, normalize=True, copy=True, scalar_first=False)`: as SciPy, mostly for
     /// internal use; prefer `from_quat`.
@@ -345,7 +349,14 @@ impl Rotation {
         copy: bool,
         scalar_first: bool,
     ) -> PyResult<Self> {
-        let _ = copy; // the storage is always this object's own
+        if !normalize && !copy && !scalar_first {
+            // SciPy shares the caller's array: later writes to it change the rotation
+            if let Some(user) = shareable(quat).filter(|a| a.shape().last() == Some(&4)) {
+                return Ok(Self {
+                    quat: Storage::shared(user.clone(), 1),
+                });
+            }
+        }
         let (a, batch) = Self::input(quat, 4, |s| {
             format!(
                 "Expected `quat` to have shape (..., 4), got {}.",
@@ -533,14 +544,7 @@ impl Rotation {
     ) -> Bound<'py, PyArrayDyn<f64>> {
         if !canonical && !scalar_first {
             // The stored bytes as they are: one copy, as numpy's.
-            let mut out = new_array(py, &with_tail(&self.batch(py), &[4]));
-            let (src, dst) = (self.quats(py), data_mut(&mut out));
-            if src.len() < 1 << 16 {
-                dst.copy_from_slice(src);
-            } else {
-                py.detach(|| dst.copy_from_slice(src));
-            }
-            return out;
+            return copy_items(py, &self.quats(py));
         }
         self.map_out(py, &[4], move |q, o| {
             let q = if canonical { q.canonical() } else { q };
@@ -635,10 +639,10 @@ impl Rotation {
     #[staticmethod]
     fn concatenate(py: Python<'_>, rotations: &Bound<'_, PyAny>) -> PyResult<Self> {
         if let Ok(r) = rotations.cast::<Rotation>() {
-            let r = r.borrow();
+            let r = r.get();
             return Ok(Self::wrap(gather(
                 py,
-                r.quats(py),
+                &r.quats(py),
                 4,
                 &r.batch(py),
                 &(0..r.quats(py).len() / 4).collect::<Vec<_>>(),
@@ -664,11 +668,11 @@ impl Rotation {
                 b[1..].to_vec()
             }
         };
-        let inner = tail(items[0].borrow().batch(py));
+        let inner = tail(items[0].get().batch(py));
         let mut n = 0;
         let mut all = Vec::new();
         for r in &items {
-            let r = r.borrow();
+            let r = r.get();
             let b = r.batch(py);
             if tail(b.clone()) != inner {
                 return Err(PyValueError::new_err(format!(
@@ -679,7 +683,7 @@ impl Rotation {
                 )));
             }
             n += b.first().copied().unwrap_or(1);
-            all.extend_from_slice(r.quats(py));
+            all.extend_from_slice(&r.quats(py));
         }
         let shape = with_tail(&[n], &inner);
         let mut out = new_array(py, &with_tail(&shape, &[4]));
@@ -729,7 +733,7 @@ impl Rotation {
             }
         };
         let apply = |m: Rot3, p: &[f64], o: &mut [f64]| put_vec3(m.rotate(vec3(p)), o);
-        let q = self.quats(py);
+        let q = &self.quats(py);
         if q.len() == 4 {
             // One rotation for all vectors: its matrix once.
             let m = matrix(q);
@@ -759,7 +763,7 @@ impl Rotation {
         let Ok(other) = other.cast::<Rotation>() else {
             return Ok(py.NotImplemented());
         };
-        let other = other.borrow();
+        let other = other.get();
         let (a, b) = (self.batch(py), other.batch(py));
         let Some(out_b) = broadcast_shapes(&a, &b) else {
             let one = |s: Vec<usize>| if s.is_empty() { vec![1] } else { s };
@@ -772,10 +776,10 @@ impl Rotation {
         let mut out = new_array(py, &with_tail(&out_b, &[4]));
         map_broadcast(
             py,
-            self.quats(py),
+            &self.quats(py),
             &a,
             4,
-            other.quats(py),
+            &other.quats(py),
             &b,
             4,
             data_mut(&mut out),
@@ -803,7 +807,7 @@ impl Rotation {
             return Err(PyValueError::new_err("Array exponent must be a scalar"));
         }
         let n = nv[0];
-        Self::build(py, &self.batch(py), self.quats(py), 4, move |x, o| {
+        Self::build(py, &self.batch(py), &self.quats(py), 4, move |x, o| {
             let q = quat(x);
             let p = if n == 0.0 {
                 Quat::IDENTITY
@@ -827,7 +831,7 @@ impl Rotation {
     /// The rotation angles in [0, π] (a numpy float64 for a single rotation).
     fn magnitude<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         if self.is_single(py) {
-            return f64_scalar(py, quat(self.quats(py)).angle());
+            return f64_scalar(py, quat(&self.quats(py)).angle());
         }
         let kernel = Kernel::detect();
         Ok(self
@@ -861,7 +865,7 @@ impl Rotation {
             Some(a) if degrees => a * DEG,
             Some(a) => a,
         };
-        let other = other.borrow();
+        let other = other.get();
         let one = |r: &Rotation| {
             if r.is_single(py) {
                 vec![1]
@@ -881,10 +885,10 @@ impl Rotation {
         let mut out = new_array(py, &out_b);
         map_broadcast(
             py,
-            self.quats(py),
+            &self.quats(py),
             &a,
             4,
-            other.quats(py),
+            &other.quats(py),
             &b,
             4,
             data_mut(&mut out),
@@ -937,7 +941,7 @@ impl Rotation {
         return_indices: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let side = |s: Option<&Bound<'py, Rotation>>| {
-            s.map_or(vec![Quat::IDENTITY], |r| r.borrow().to_quats(py))
+            s.map_or(vec![Quat::IDENTITY], |r| r.get().to_quats(py))
         };
         let (ls, rs) = (side(left), side(right));
         if ls.is_empty() || rs.is_empty() {
@@ -1002,66 +1006,61 @@ impl Rotation {
             .call1((cls, group, axis))
     }
 
-    /// The rotations `indexer` selects (numpy indexing on the batch axes).
-    fn __getitem__(&self, py: Python<'_>, indexer: &Bound<'_, PyAny>) -> PyResult<Self> {
-        get_item(self, py, indexer)
-    }
-
-    /// Sets the rotations `indexer` selects to `value` (broadcast).
-    fn __setitem__(
-        slf: &Bound<'_, Self>,
-        indexer: &Bound<'_, PyAny>,
-        value: &Bound<'_, PyAny>,
-    ) -> PyResult<()> {
-        set_item(slf, indexer, value)
-    }
-
     /// The identity: a single one, `num` of them, or a batch of `shape`.
     #[staticmethod]
     #[pyo3(signature = (num = None, *, shape = None))]
     fn identity(
         py: Python<'_>,
-        num: Option<usize>,
+        num: Option<isize>,
         shape: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let batch = num_or_shape(num, shape, "")?.unwrap_or_default();
+        let batch = num_or_shape(num, shape, "or")?.unwrap_or_default();
         Ok(Self::identity_quats(py, &batch))
     }
 
     /// Uniformly distributed random rotations: normalised standard normal 4-vectors from
-    /// numpy, exactly as SciPy draws them (`rng`: a seed or `numpy.random.Generator`; a
-    /// second positional argument or `random_state` is SciPy's legacy `RandomState` seed).
+    /// numpy, exactly as SciPy draws them: `rng` (keyword) through
+    /// `numpy.random.default_rng`; a second positional argument or `random_state` is
+    /// SciPy's legacy `RandomState` seed (or instance); neither draws from numpy's global
+    /// `RandomState` (`np.random.seed`), as SciPy does.
     #[staticmethod]
     #[pyo3(signature = (num = None, *legacy, rng = None, shape = None, random_state = None))]
     fn random(
         py: Python<'_>,
-        num: Option<usize>,
+        num: Option<isize>,
         legacy: &Bound<'_, PyTuple>,
         rng: Option<&Bound<'_, PyAny>>,
         shape: Option<&Bound<'_, PyAny>>,
         random_state: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let batch = num_or_shape(num, shape, "")?;
-        let np_random = py.import("numpy.random")?;
-        let legacy_seed = if legacy.len() > 1 {
+        if legacy.len() > 1 {
+            return Err(PyTypeError::new_err(format!(
+                "random() takes from 0 to 2 positional arguments but {} were given",
+                legacy.len() + 1
+            )));
+        }
+        let given = usize::from(legacy.len() == 1)
+            + usize::from(rng.is_some())
+            + usize::from(random_state.is_some());
+        if given > 1 {
             return Err(PyTypeError::new_err(
-                "random() takes at most 2 positional arguments",
+                "random() got multiple values for argument now known as `rng`. Specify one \
+                 of `rng` or `random_state`.",
             ));
-        } else if legacy.len() == 1 {
+        }
+        let batch = num_or_shape(num, shape, "or")?;
+        let np_random = py.import("numpy.random")?;
+        let legacy_seed = if legacy.len() == 1 {
             Some(legacy.get_item(0)?)
         } else {
             random_state.cloned()
         };
-        let generator = if let Some(seed) = legacy_seed {
-            if seed.is_none() {
-                np_random.getattr("mtrand")?.getattr("_rand")?
-            } else if seed.hasattr("normal")? {
-                seed
-            } else {
-                np_random.getattr("RandomState")?.call1((seed,))?
-            }
-        } else {
-            np_random.getattr("default_rng")?.call1((rng,))?
+        let generator = match (legacy_seed, rng) {
+            (Some(seed), _) if seed.is_none() => np_random.getattr("mtrand")?.getattr("_rand")?,
+            (Some(seed), _) if seed.hasattr("normal")? => seed,
+            (Some(seed), _) => np_random.getattr("RandomState")?.call1((seed,))?,
+            (None, Some(rng)) => np_random.getattr("default_rng")?.call1((rng,))?,
+            (None, None) => np_random.getattr("mtrand")?.getattr("_rand")?,
         };
         let size = with_tail(batch.as_deref().unwrap_or(&[]), &[4]);
         let sample = generator.call_method1("normal", (0.0, 1.0, PyTuple::new(py, &size)?))?;
@@ -1194,56 +1193,17 @@ impl Rotation {
         }
     }
 
-    /// True for a single rotation (not a batch).
+    /// Rebuilds a rotation from its `(..., 4)` storage (for pickling).
+    #[staticmethod]
+    fn _from_raw(py: Python<'_>, raw: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Self::py_new(py, raw, false, true, false)
+    }
+
+    /// The stored quaternions `(..., 4)` (a copy; SciPy's private attribute, read by
+    /// client code).
     #[getter]
-    fn single(&self, py: Python<'_>) -> bool {
-        self.is_single(py)
+    fn _quat<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        copy_items(py, &self.quats(py))
     }
-
-    /// The batch shape (`()` for a single rotation).
-    #[getter]
-    fn shape<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        PyTuple::new(py, self.batch(py))
-    }
-
-    fn __bool__(&self) -> bool {
-        true
-    }
-
-    fn __len__(&self, py: Python<'_>) -> PyResult<usize> {
-        if self.is_single(py) {
-            return Err(PyTypeError::new_err("Single rotation has no len()."));
-        }
-        Ok(self.batch(py)[0])
-    }
-
-    fn __iter__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
-        iterate(slf)
-    }
-
-    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        let m = self.as_matrix(py).repr()?.to_string();
-        let lines: Vec<String> = m
-            .lines()
-            .enumerate()
-            .map(|(i, l)| {
-                if i == 0 {
-                    l.to_string()
-                } else {
-                    format!("{}{l}", " ".repeat(21))
-                }
-            })
-            .collect();
-        Ok(format!("Rotation.from_matrix({})", lines.join("\n")))
-    }
-
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
-        let py = slf.py();
-        let q = slf.borrow().as_quat(py, false, false);
-        let args = PyTuple::new(
-            py,
-            [q.into_any(), false.into_pyobject(py)?.to_owned().into_any()],
-        )?;
-        PyTuple::new(py, [slf.get_type().into_any(), args.into_any()])
-    }
+}
 }

@@ -32,7 +32,7 @@ pub(crate) fn read_keys(
     let r = rotations
         .cast::<Rotation>()
         .map_err(|_| PyTypeError::new_err("`rotations` must be a `Rotation` instance."))?;
-    let r = r.borrow();
+    let r = r.get();
     if r.is_single(py) {
         return Err(PyValueError::new_err(single_msg.to_string()));
     }
