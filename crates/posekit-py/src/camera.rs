@@ -99,6 +99,11 @@ impl Intrinsics {
         vector(py, &self.k.to_array())
     }
 
+    fn __getnewargs__(&self) -> (f64, f64, f64, f64, f64) {
+        let [fx, fy, cx, cy, s] = self.k.to_array();
+        (fx, fy, cx, cy, s)
+    }
+
     fn __repr__(&self) -> String {
         let [fx, fy, cx, cy, s] = self.k.to_array();
         format!("Intrinsics(fx={fx:?}, fy={fy:?}, cx={cx:?}, cy={cy:?}, skew={s:?})")
@@ -133,6 +138,11 @@ impl BrownConrady {
     #[getter]
     fn max_radius(&self) -> Option<f64> {
         self.d.max_radius()
+    }
+
+    fn __getnewargs__(&self) -> (f64, f64, f64, f64, f64) {
+        let [k1, k2, p1, p2, k3] = self.d.coeffs();
+        (k1, k2, p1, p2, k3)
     }
 
     fn __repr__(&self) -> String {
@@ -171,6 +181,11 @@ impl KannalaBrandt {
         self.d.max_angle()
     }
 
+    fn __getnewargs__(&self) -> (f64, f64, f64, f64) {
+        let [k1, k2, k3, k4] = self.d.coeffs();
+        (k1, k2, k3, k4)
+    }
+
     fn __repr__(&self) -> String {
         let [k1, k2, k3, k4] = self.d.coeffs();
         format!("KannalaBrandt(k1={k1:?}, k2={k2:?}, k3={k3:?}, k4={k4:?})")
@@ -196,7 +211,16 @@ fn intrinsics_of_matrix(matrix: &Bound<'_, PyAny>) -> PyResult<CoreIntrinsics> {
     }
     let m = data(&a);
     CoreIntrinsics::from_matrix([[m[0], m[1], m[2]], [m[3], m[4], m[5]], [m[6], m[7], m[8]]])
-        .map_err(|e| value_error(e, 0, 1))
+        .map_err(|e| match e {
+            // the core's message speaks of 4×4 transforms
+            Error::NotHomogeneous => PyValueError::new_err(format!(
+                "Expected `K` to be a camera matrix [[fx, skew, cx], [0, fy, cy], [0, 0, 1]] \
+                 (K[1][0] = 0 and last row exactly [0, 0, 1]), got rows [{}, {}, {}], \
+                 [{}, {}, {}], [{}, {}, {}].",
+                m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]
+            )),
+            e => value_error(e, 0, 1),
+        })
 }
 
 // ---------------------------------------------------------------------------------------
@@ -574,6 +598,10 @@ impl Camera {
             Dist::Bc(d) => Py::new(py, BrownConrady { d })?.into_any(),
             Dist::Kb(d) => Py::new(py, KannalaBrandt { d })?.into_any(),
         })
+    }
+
+    fn __getnewargs__(&self, py: Python<'_>) -> PyResult<(Intrinsics, Py<PyAny>)> {
+        Ok((Intrinsics { k: self.k }, self.distortion(py)?))
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {

@@ -708,6 +708,7 @@ impl Groups {
         batch: &[usize],
         weights: Option<&Bound<'_, PyAny>>,
         axis: Option<&Bound<'_, PyAny>>,
+        transforms: bool,
     ) -> PyResult<Self> {
         let nd = batch.len();
         let axes: Vec<usize> = match axis {
@@ -740,7 +741,7 @@ impl Groups {
             _ => (0..nd).collect(),
         };
         let weights = match weights {
-            Some(w) if !w.is_none() => Some(Self::weights(py, batch, w)?),
+            Some(w) if !w.is_none() => Some(Self::weights(py, batch, w, transforms)?),
             _ => None,
         };
         let keep: Vec<usize> = (0..nd).filter(|a| !axes.contains(a)).collect();
@@ -772,7 +773,15 @@ impl Groups {
         })
     }
 
-    fn weights(py: Python<'_>, batch: &[usize], w: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    /// The weights broadcast to the batch, with SciPy's checks: for rotations 1-D for a
+    /// 1-D batch, else broadcastable; for transforms (`transforms`) 1-D of the batch's
+    /// length for a 1-D batch, else of exactly the batch's shape.
+    fn weights(
+        py: Python<'_>,
+        batch: &[usize],
+        w: &Bound<'_, PyAny>,
+        transforms: bool,
+    ) -> PyResult<Vec<f64>> {
         let wa = f64_array(w)?;
         let ws = shape_of(&wa);
         if data(&wa).iter().any(|&x| x < 0.0) {
@@ -780,6 +789,23 @@ impl Groups {
         }
         if ws == batch {
             return Ok(data(&wa).to_vec());
+        }
+        if transforms {
+            return Err(PyValueError::new_err(if batch.len() == 1 {
+                format!(
+                    "Expected `weights` to have number of values equal to number of \
+                     transforms, got {} values and {} transforms.",
+                    ws.iter().product::<usize>(),
+                    batch[0]
+                )
+            } else {
+                format!(
+                    "Expected `weights` to match transform shape, got shape {} for {} \
+                     transformations.",
+                    fmt_shape(&ws),
+                    fmt_shape(batch)
+                )
+            }));
         }
         if batch.len() == 1 && ws.len() != 1 {
             return Err(PyValueError::new_err(format!(

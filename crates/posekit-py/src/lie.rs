@@ -11,7 +11,7 @@ use crate::convert::{
     broadcast_shapes, check_finite, data, data_mut, f64_array, fmt_shape, map_infallible,
     map_items, new_array, shape_of, try_map_broadcast, type_error, value_error, with_tail, Input,
 };
-use crate::rigid::{pose, put_pose, RigidTransform};
+use crate::rigid::{finite_pose, pose, put_pose, RigidTransform};
 use crate::rotation::{put_quat, quat, Rotation};
 use numpy::PyArrayDyn;
 use posekit::so3::lie as so3;
@@ -106,13 +106,43 @@ const SINGULAR: Error = Error::Degenerate {
     what: "the inverse Jacobian is singular at rotation angles 2πk, k ≠ 0",
 };
 
-/// `Err(SINGULAR)` unless every entry is finite.
-fn finite_or_singular(o: &[f64]) -> Result<(), Error> {
+/// `Err(SINGULAR)` where the rotation angle θ = |φ| is within rounding of 2πk, k ≥ 1
+/// (cot(θ/2) has a pole there: what the formula returns is rounding noise of size
+/// 1/(θ − 2πk), e.g. −2.6e16 at θ = 2π), or where an entry is not finite.
+fn check_singular(phi: Vector3, o: &[f64]) -> Result<(), Error> {
+    let theta = phi.norm();
+    let k = (theta / std::f64::consts::TAU).round();
+    if k >= 1.0 && (theta - k * std::f64::consts::TAU).abs() <= 64.0 * f64::EPSILON * theta {
+        return Err(SINGULAR);
+    }
     if o.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
         Err(SINGULAR)
     }
+}
+
+/// `Err` unless the 3×3 block (row-major, row stride `stride`) is skew-symmetric to
+/// rounding: |Mᵢⱼ + Mⱼᵢ| and |Mᵢᵢ| ≤ 64 ε max|M| (vee of anything else would silently drop
+/// its symmetric part).
+fn check_skew(m: &[f64], stride: usize) -> Result<(), Error> {
+    let at = |i: usize, j: usize| m[i * stride + j];
+    let scale = (0..3)
+        .flat_map(|i| (0..3).map(move |j| (i, j)))
+        .map(|(i, j)| at(i, j).abs())
+        .fold(0.0, f64::max);
+    let tol = 64.0 * f64::EPSILON * scale;
+    for i in 0..3 {
+        for j in i..3 {
+            if (at(i, j) + at(j, i)).abs() > tol {
+                return Err(Error::Degenerate {
+                    what: "the matrix is not skew-symmetric (M + Mᵀ ≠ 0): not the hat of a \
+                           tangent vector",
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 #[inline]
@@ -138,7 +168,7 @@ fn so3_matrix_fn<'py>(
     map_new(py, data(&a), 3, &batch, &[3, 3], move |x, o| {
         put_matrix(&f(vec3(x)), o);
         if singular {
-            finite_or_singular(o)
+            check_singular(vec3(x), o)
         } else {
             Ok(())
         }
@@ -157,7 +187,7 @@ fn se3_matrix_fn<'py>(
     map_new(py, data(&a), 6, &batch, &[6, 6], move |x, o| {
         put_matrix(&f(tau6(x)), o);
         if singular {
-            finite_or_singular(o)
+            check_singular(vec3(&x[3..]), o)
         } else {
             Ok(())
         }
@@ -216,6 +246,7 @@ fn so3_vee<'py>(
     let (a, batch) = read_items(matrix, &[3, 3], "matrix")?;
     check_finite(data(&a), 9, "matrix")?;
     map_new(py, data(&a), 9, &batch, &[3], |x, o| {
+        check_skew(x, 3)?;
         let v = so3::vee([[x[0], x[1], x[2]], [x[3], x[4], x[5]], [x[6], x[7], x[8]]]);
         o.copy_from_slice(&[v.x, v.y, v.z]);
         Ok(())
@@ -357,7 +388,7 @@ fn se3_exp(py: Python<'_>, tangent: &Bound<'_, PyAny>) -> PyResult<RigidTransfor
     let (a, batch) = read_items(tangent, &[6], "tangent")?;
     check_finite(data(&a), 6, "tangent")?;
     RigidTransform::build(py, &batch, data(&a), 6, |x, o| {
-        put_pose(Pose3::exp(tau6(x)), o);
+        put_pose(finite_pose(Pose3::exp(tau6(x)))?, o);
         Ok(())
     })
 }
@@ -402,6 +433,12 @@ fn se3_vee<'py>(
     let (a, batch) = read_items(matrix, &[4, 4], "matrix")?;
     check_finite(data(&a), 16, "matrix")?;
     map_new(py, data(&a), 16, &batch, &[6], |x, o| {
+        check_skew(x, 4)?;
+        if x[12..] != [0.0; 4] {
+            return Err(Error::Degenerate {
+                what: "the last row of a twist matrix must be [0, 0, 0, 0]",
+            });
+        }
         let m = [
             [x[0], x[1], x[2], x[3]],
             [x[4], x[5], x[6], x[7]],

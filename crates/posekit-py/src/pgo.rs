@@ -11,13 +11,16 @@ use crate::rigid::{pose, put_pose, RigidTransform};
 use numpy::{PyArray1, PyArrayDyn};
 use posekit::{Error, Pose3, Quat, Vector3};
 use posekit_pgo::{
-    AnyPoseGraph, Cost, GraphPose, InformationRepair, Initialization, IterationReport, LoadError,
-    Method, Objective, Optimizable, Options, Pose2, PoseGraph as CoreGraph, ReadError,
-    RobustKernel, Solution, SolveError,
+    AnyPoseGraph, Cost, EdgeRef, G2oFile, GraphPose, InformationRepair, InformationReport,
+    Initialization, IterationReport, LinearSolver, LoadError, Method, Objective, Optimizable,
+    Options, Pose2, PoseGraph as CoreGraph, ReadError, ReadOptions, RobustKernel, Solution,
+    SolveError, StageReport, Termination, Timings,
 };
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyTypeError, PyValueError};
+use pyo3::exceptions::{
+    PyDeprecationWarning, PyFileNotFoundError, PyOSError, PyTypeError, PyValueError,
+};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyBytes, PyDict, PyList, PyTuple};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -35,6 +38,8 @@ trait Row: Optimizable {
     fn put(&self, o: &mut [f64]);
     /// Reads a row (quaternions normalised).
     fn read(x: &[f64]) -> Result<Self, Error>;
+    /// Reads a row written by [`Row::put`] bit for bit (unpickling).
+    fn read_exact(x: &[f64]) -> Self;
     /// The information matrix, row-major.
     fn info(i: &Self::Information) -> Vec<f64>;
 }
@@ -54,6 +59,10 @@ impl Row for Pose3 {
         let q = Quat::from_xyzw(x[3], x[4], x[5], x[6])?;
         Ok(Pose3::from_parts(q, Vector3::new(x[0], x[1], x[2])))
     }
+    fn read_exact(x: &[f64]) -> Self {
+        let q = Quat::from_xyzw_unchecked(x[3], x[4], x[5], x[6]);
+        Pose3::from_parts(q, Vector3::new(x[0], x[1], x[2]))
+    }
     fn info(i: &Self::Information) -> Vec<f64> {
         i.rows().as_flattened().to_vec()
     }
@@ -70,6 +79,9 @@ impl Row for Pose2 {
             return Err(Error::NonFinite { what: "pose" });
         }
         Ok(Pose2::new(x[0], x[1], x[2]))
+    }
+    fn read_exact(x: &[f64]) -> Self {
+        Pose2::new(x[0], x[1], x[2])
     }
     fn info(i: &Self::Information) -> Vec<f64> {
         i.rows().as_flattened().to_vec()
@@ -126,21 +138,67 @@ fn read_rows<P: Row>(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<P>> {
         .collect()
 }
 
+/// Poses from an `(n, WIDTH)` array written by [`rows`], bit for bit.
+fn exact_rows<P: Row>(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<P>> {
+    let a = f64_array(obj)?;
+    if shape_of(&a) != [n, P::WIDTH] {
+        return Err(PyValueError::new_err("pickled poses of the wrong shape"));
+    }
+    Ok(data(&a).chunks_exact(P::WIDTH).map(P::read_exact).collect())
+}
+
 // ---------------------------------------------------------------------------------------
 // Names
 // ---------------------------------------------------------------------------------------
 
-/// The `objective` argument.
-fn parse_objective(s: &str) -> PyResult<Objective> {
-    match s {
-        "full" | "half_chi2" => Ok(Objective::Full),
-        "g2o" | "chi2" => Ok(Objective::G2o),
-        "chordal" => Ok(Objective::Chordal),
-        "geodesic" => Ok(Objective::Geodesic),
-        _ => Err(PyValueError::new_err(format!(
-            "Expected `objective` to be 'full', 'g2o', 'chordal' or 'geodesic', got '{s}'."
-        ))),
+/// The names shared with the command line (`posekit pgo --objective`, `--init`): one
+/// vocabulary. Python's earlier names are deprecated aliases.
+const OBJECTIVE_NAMES: [(&str, Objective); 4] = [
+    ("information", Objective::Full),
+    ("g2o", Objective::G2o),
+    ("chordal", Objective::Chordal),
+    ("geodesic", Objective::Geodesic),
+];
+const INIT_NAMES: [(&str, Initialization); 3] = [
+    ("chordal", Initialization::Chordal),
+    ("odometry", Initialization::SpanningTree),
+    ("file", Initialization::Graph),
+];
+
+/// The shared name of an objective (what results and reports say).
+fn objective_name(o: Objective) -> &'static str {
+    OBJECTIVE_NAMES
+        .iter()
+        .find(|(_, x)| *x == o)
+        .map_or("information", |(n, _)| n)
+}
+
+/// A `DeprecationWarning` for an old name.
+fn deprecated(py: Python<'_>, what: &str, old: &str, new: &str) -> PyResult<()> {
+    let msg = std::ffi::CString::new(format!(
+        "{what}='{old}' is deprecated: use '{new}' (the command line's name)"
+    ))
+    .unwrap_or_default();
+    PyErr::warn(py, &py.get_type::<PyDeprecationWarning>(), &msg, 2)
+}
+
+/// The `objective` argument: the shared names, or a deprecated alias.
+fn parse_objective(py: Python<'_>, s: &str) -> PyResult<Objective> {
+    if let Some((_, o)) = OBJECTIVE_NAMES.iter().find(|(n, _)| *n == s) {
+        return Ok(*o);
     }
+    let new = match s {
+        "full" | "half_chi2" => "information",
+        "chi2" => "g2o",
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "Expected `objective` to be 'information', 'g2o', 'chordal' or 'geodesic', \
+                 got '{s}'."
+            )))
+        }
+    };
+    deprecated(py, "objective", s, new)?;
+    parse_objective(py, new)
 }
 
 /// The `method` argument.
@@ -154,16 +212,22 @@ fn parse_method(s: &str) -> PyResult<Method> {
     }
 }
 
-/// The `init` argument.
-fn parse_init(s: &str) -> PyResult<Initialization> {
-    match s {
-        "chordal" => Ok(Initialization::Chordal),
-        "spanning_tree" | "odometry" => Ok(Initialization::SpanningTree),
-        "graph" | "initial" => Ok(Initialization::Graph),
-        _ => Err(PyValueError::new_err(format!(
-            "Expected `init` to be 'chordal', 'spanning_tree' or 'graph', got '{s}'."
-        ))),
+/// The `init` argument: the shared names, or a deprecated alias.
+fn parse_init(py: Python<'_>, s: &str) -> PyResult<Initialization> {
+    if let Some((_, i)) = INIT_NAMES.iter().find(|(n, _)| *n == s) {
+        return Ok(*i);
     }
+    let new = match s {
+        "spanning_tree" => "odometry",
+        "graph" | "initial" => "file",
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "Expected `init` to be 'chordal', 'odometry' or 'file', got '{s}'."
+            )))
+        }
+    };
+    deprecated(py, "init", s, new)?;
+    parse_init(py, new)
 }
 
 /// The `information_repair` argument.
@@ -272,7 +336,16 @@ fn ids<'py, P: GraphPose>(py: Python<'py>, g: &CoreGraph<P>) -> Bound<'py, PyArr
 
 /// An objective at poses, errors as `ValueError`.
 fn evaluate_graph<P: Row>(g: &CoreGraph<P>, poses: &[P], objective: Objective) -> PyResult<Cost> {
-    posekit_pgo::evaluate(g, poses, objective).map_err(solve_error)
+    let cost = posekit_pgo::evaluate(g, poses, objective).map_err(solve_error)?;
+    if !cost.value.is_finite() {
+        // posekit_pgo::evaluate sums squares that overflow (poses ~1e154 and beyond)
+        return Err(PyValueError::new_err(format!(
+            "The {} objective overflows at these poses (its value is not a finite float): \
+             the poses are too large.",
+            objective_name(objective)
+        )));
+    }
+    Ok(cost)
 }
 
 #[pymethods]
@@ -358,9 +431,9 @@ impl PoseGraph {
 
     /// The value of `objective` at `poses` (an `(n, 7)` / `(n, 3)` array, or for a 3D graph
     /// a `RigidTransform` of `n` transforms).
-    #[pyo3(signature = (poses, objective = "full"))]
+    #[pyo3(signature = (poses, objective = "information"))]
     fn evaluate(&self, poses: &Bound<'_, PyAny>, objective: &str) -> PyResult<f64> {
-        let o = parse_objective(objective)?;
+        let o = parse_objective(poses.py(), objective)?;
         with_graph!(&self.g, |g, P| {
             let p = read_rows::<P>(poses, g.num_vertices())?;
             Ok(evaluate_graph(g, &p, o)?.value)
@@ -370,6 +443,31 @@ impl PoseGraph {
     /// Writes the graph as a g2o file.
     fn write_g2o(&self, path: PathBuf) -> PyResult<()> {
         with_graph!(&self.g, |g, _P| write_file(g, path))
+    }
+
+    /// Pickling: the graph as g2o text (posekit's g2o I/O is lossless).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let mut text = Vec::new();
+        with_graph!(&slf.get().g, |g, _P| g.write_g2o(&mut text))
+            .map_err(|e| PyValueError::new_err(format!("cannot pickle this graph: {e}")))?;
+        let f = slf.get_type().getattr("_from_g2o")?;
+        PyTuple::new(
+            py,
+            [
+                f,
+                PyTuple::new(py, [PyBytes::new(py, &text).into_any()])?.into_any(),
+            ],
+        )
+    }
+
+    /// A graph from g2o text (unpickling).
+    #[staticmethod]
+    fn _from_g2o(text: &[u8]) -> PyResult<Self> {
+        let file = G2oFile::parse_bytes(text, &ReadOptions::default())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let g = AnyPoseGraph::from_g2o(&file).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Self { g })
     }
 
     fn __repr__(&self) -> String {
@@ -480,10 +578,13 @@ impl OptimizeResult {
         with_solution!(&self.solution, |s, _P| s.initial_cost.value)
     }
 
-    /// The objective's name (`"full"`, `"g2o"`, `"chordal"`, `"geodesic"`).
+    /// The objective's name (`"information"`, `"g2o"`, `"chordal"`, `"geodesic"`: the
+    /// command line's names).
     #[getter]
     fn objective(&self) -> &'static str {
-        with_solution!(&self.solution, |s, _P| s.final_cost.objective.name())
+        with_solution!(&self.solution, |s, _P| objective_name(
+            s.final_cost.objective
+        ))
     }
 
     /// Iterations (factorisations) over all stages.
@@ -514,7 +615,7 @@ impl OptimizeResult {
         let list = PyList::empty(py);
         for st in stages {
             let d = PyDict::new(py);
-            d.set_item("objective", st.objective.name())?;
+            d.set_item("objective", objective_name(st.objective))?;
             d.set_item("initial_cost", st.initial_cost)?;
             d.set_item("final_cost", st.final_cost)?;
             d.set_item("iterations", st.iterations)?;
@@ -561,9 +662,9 @@ impl OptimizeResult {
     }
 
     /// The value of `objective` at the optimised poses.
-    #[pyo3(signature = (objective = "full"))]
-    fn evaluate(&self, objective: &str) -> PyResult<f64> {
-        let o = parse_objective(objective)?;
+    #[pyo3(signature = (objective = "information"))]
+    fn evaluate(&self, py: Python<'_>, objective: &str) -> PyResult<f64> {
+        let o = parse_objective(py, objective)?;
         match (&self.graph.get().g, &self.solution) {
             (AnyPoseGraph::Se3(g), AnySolution::Se3(s)) => {
                 Ok(evaluate_graph(g, &s.poses, o)?.value)
@@ -592,6 +693,46 @@ impl OptimizeResult {
         }
     }
 
+    /// Pickling: the graph, the poses and the report as plain values.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let me = slf.get();
+        let state = with_solution!(&me.solution, |s, _P| report_state(py, s))?;
+        let f = slf.get_type().getattr("_restore")?;
+        let args = PyTuple::new(
+            py,
+            [
+                me.graph.clone_ref(py).into_bound(py).into_any(),
+                me.poses(py).into_any(),
+                state,
+            ],
+        )?;
+        PyTuple::new(py, [f, args.into_any()])
+    }
+
+    /// The result of `__reduce__` back (unpickling).
+    #[staticmethod]
+    fn _restore(
+        graph: &Bound<'_, PoseGraph>,
+        poses: &Bound<'_, PyAny>,
+        state: &Bound<'_, PyTuple>,
+    ) -> PyResult<Self> {
+        let solution = match &graph.get().g {
+            AnyPoseGraph::Se3(g) => AnySolution::Se3(restore_solution(
+                exact_rows(poses, g.num_vertices())?,
+                state,
+            )?),
+            AnyPoseGraph::Se2(g) => AnySolution::Se2(restore_solution(
+                exact_rows(poses, g.num_vertices())?,
+                state,
+            )?),
+        };
+        Ok(Self {
+            graph: graph.clone().unbind(),
+            solution,
+        })
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "OptimizeResult(objective={:?}, cost={:?}, iterations={}, termination={:?})",
@@ -601,6 +742,181 @@ impl OptimizeResult {
             self.termination()
         )
     }
+}
+
+/// Every objective, termination and linear solver, to read their names back.
+const OBJECTIVES: [Objective; 4] = [
+    Objective::Full,
+    Objective::G2o,
+    Objective::Chordal,
+    Objective::Geodesic,
+];
+const TERMINATIONS: [Termination; 7] = [
+    Termination::RelativeDecrease,
+    Termination::StepNorm,
+    Termination::AbsoluteCost,
+    Termination::MaxIterations,
+    Termination::DampingLimit,
+    Termination::CostIncreased,
+    Termination::Trivial,
+];
+const LINEAR_SOLVERS: [(LinearSolver, &str); 3] = [
+    (LinearSolver::Auto, "auto"),
+    (LinearSolver::Direct, "direct"),
+    (LinearSolver::Iterative, "iterative"),
+];
+
+fn objective_named(name: &str) -> PyResult<Objective> {
+    OBJECTIVES
+        .into_iter()
+        .find(|o| o.name() == name)
+        .ok_or_else(|| PyValueError::new_err(format!("unknown objective '{name}'")))
+}
+
+fn termination_named(name: &str) -> PyResult<Termination> {
+    TERMINATIONS
+        .into_iter()
+        .find(|t| t.name() == name)
+        .ok_or_else(|| PyValueError::new_err(format!("unknown termination '{name}'")))
+}
+
+type CostState = (String, f64, Option<f64>, Option<f64>);
+type StageState = (String, f64, f64, usize, usize, usize, String, u64);
+type ReportState = (
+    CostState,
+    CostState,
+    Vec<StageState>,
+    usize,
+    String,
+    [u64; 4],
+    (usize, usize, Vec<(usize, Option<usize>)>, usize),
+    Vec<usize>,
+    String,
+);
+
+fn cost_state(c: &Cost) -> CostState {
+    (
+        c.objective.name().into(),
+        c.value,
+        c.rotation,
+        c.translation,
+    )
+}
+
+fn cost_of(c: CostState) -> PyResult<Cost> {
+    Ok(Cost {
+        objective: objective_named(&c.0)?,
+        value: c.1,
+        rotation: c.2,
+        translation: c.3,
+    })
+}
+
+/// A duration in whole nanoseconds (exact, for pickling).
+fn nanos(d: Duration) -> u64 {
+    u64::try_from(d.as_nanos()).unwrap_or(u64::MAX)
+}
+
+/// A solution's report (everything but the poses) as a tuple of plain values.
+fn report_state<'py, P>(py: Python<'py>, s: &Solution<P>) -> PyResult<Bound<'py, PyAny>> {
+    let stages: Vec<StageState> = s
+        .stages
+        .iter()
+        .map(|st| {
+            (
+                st.objective.name().into(),
+                st.initial_cost,
+                st.final_cost,
+                st.iterations,
+                st.accepted,
+                st.linear_iterations,
+                st.termination.name().into(),
+                nanos(st.time),
+            )
+        })
+        .collect();
+    let t = &s.timings;
+    let info = &s.information;
+    let state: ReportState = (
+        cost_state(&s.initial_cost),
+        cost_state(&s.final_cost),
+        stages,
+        s.iterations,
+        s.termination.name().into(),
+        [
+            nanos(t.setup),
+            nanos(t.initialization),
+            nanos(t.optimization),
+            nanos(t.total),
+        ],
+        (
+            info.edges,
+            info.not_positive_definite,
+            info.first_not_positive_definite
+                .iter()
+                .map(|e| (e.edge, e.line))
+                .collect(),
+            info.repaired,
+        ),
+        s.gauge.clone(),
+        LINEAR_SOLVERS
+            .iter()
+            .find(|(l, _)| *l == s.linear_solver)
+            .map_or("auto", |(_, n)| n)
+            .into(),
+    );
+    Ok(state.into_pyobject(py)?.into_any())
+}
+
+/// A solution from its poses and [`report_state`]'s tuple.
+fn restore_solution<P>(poses: Vec<P>, state: &Bound<'_, PyTuple>) -> PyResult<Solution<P>> {
+    let (initial, fin, stages, iterations, termination, t, info, gauge, linear): ReportState =
+        state.extract()?;
+    let duration = Duration::from_nanos;
+    let stages = stages
+        .into_iter()
+        .map(|st| {
+            Ok(StageReport {
+                objective: objective_named(&st.0)?,
+                initial_cost: st.1,
+                final_cost: st.2,
+                iterations: st.3,
+                accepted: st.4,
+                linear_iterations: st.5,
+                termination: termination_named(&st.6)?,
+                time: duration(st.7),
+            })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    Ok(Solution {
+        poses,
+        initial_cost: cost_of(initial)?,
+        final_cost: cost_of(fin)?,
+        stages,
+        iterations,
+        termination: termination_named(&termination)?,
+        timings: Timings {
+            setup: duration(t[0]),
+            initialization: duration(t[1]),
+            optimization: duration(t[2]),
+            total: duration(t[3]),
+        },
+        information: InformationReport {
+            edges: info.0,
+            not_positive_definite: info.1,
+            first_not_positive_definite: info
+                .2
+                .into_iter()
+                .map(|(edge, line)| EdgeRef { edge, line })
+                .collect(),
+            repaired: info.3,
+        },
+        gauge,
+        linear_solver: LINEAR_SOLVERS
+            .iter()
+            .find(|(_, n)| *n == linear)
+            .map_or(LinearSolver::Auto, |(l, _)| *l),
+    })
 }
 
 // ---------------------------------------------------------------------------------------
@@ -620,7 +936,7 @@ fn read_g2o(py: Python<'_>, path: PathBuf) -> PyResult<PoseGraph> {
 fn report_dict<'py>(py: Python<'py>, r: &IterationReport) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("stage", r.stage)?;
-    d.set_item("objective", r.objective.name())?;
+    d.set_item("objective", objective_name(r.objective))?;
     d.set_item("iteration", r.iteration)?;
     d.set_item("cost", r.cost)?;
     d.set_item("candidate_cost", r.candidate_cost)?;
@@ -669,7 +985,7 @@ fn run<P: Row>(
 
 /// `pgo.optimize(graph, ...)`: the optimised poses and the solver's report.
 #[pyfunction]
-#[pyo3(signature = (graph, *, objective = "full", method = "lm", init = "chordal",
+#[pyo3(signature = (graph, *, objective = "information", method = "lm", init = "chordal",
                     continuation = true, robust = None, max_iterations = 100,
                     relative_tolerance = 1e-8, continuation_tolerance = 1e-3,
                     step_tolerance = 1e-12, absolute_tolerance = 0.0, initial_lambda = 1e-8,
@@ -700,9 +1016,9 @@ fn optimize(
         ))
     })?;
     let options = Options {
-        objective: parse_objective(objective)?,
+        objective: parse_objective(py, objective)?,
         continuation,
-        initialization: parse_init(init)?,
+        initialization: parse_init(py, init)?,
         method: parse_method(method)?,
         kernel: parse_robust(robust)?,
         max_iterations,
@@ -738,7 +1054,7 @@ fn optimize(
 
 /// `pgo.evaluate(graph, poses, objective="full")`: an objective's value at any poses.
 #[pyfunction]
-#[pyo3(signature = (graph, poses, objective = "full"))]
+#[pyo3(signature = (graph, poses, objective = "information"))]
 fn evaluate(graph: &Bound<'_, PyAny>, poses: &Bound<'_, PyAny>, objective: &str) -> PyResult<f64> {
     let graph = graph.cast::<PoseGraph>().map_err(|_| {
         PyTypeError::new_err(format!(

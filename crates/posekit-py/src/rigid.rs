@@ -5,9 +5,9 @@
 
 use crate::batch_class::{batch_class_methods, copy_items, Stored};
 use crate::convert::{
-    broadcast_shapes, data, data_mut, f64_array, fmt_shape, gather, map_broadcast, map_infallible,
-    map_items, new_array, num_or_shape, shape_of, shareable, type_error, value_error, with_tail,
-    Groups, Input,
+    broadcast_shapes, check_finite, data, data_mut, f64_array, fmt_shape, gather, map_broadcast,
+    map_infallible, map_items, new_array, num_or_shape, shape_of, shareable, type_error,
+    value_error, with_tail, Groups, Input,
 };
 use crate::rotation::{compose, put_quat, quat, Rotation};
 use crate::storage::{Snapshot, Storage};
@@ -19,7 +19,7 @@ use pyo3::types::PyTuple;
 
 /// Rigid transforms (rotation and translation) in 3D (SciPy 1.17's
 /// `scipy.spatial.transform.RigidTransform`): `apply(p) = R p + t`.
-#[pyclass(module = "posekit", name = "RigidTransform", frozen)]
+#[pyclass(module = "posekit", name = "RigidTransform", frozen, sequence)]
 pub struct RigidTransform {
     /// `(..., 7)`: quaternion (scalar last) and translation; `(7,)` for a single transform.
     raw: Storage,
@@ -69,6 +69,24 @@ fn pose_of_dual_quat(r: [f64; 4], d: [f64; 4]) -> Result<Pose3, Error> {
         });
     }
     Ok(Pose3::from_parts(real, t))
+}
+
+/// `p` if it is finite, else the error for a result that overflows (exponential coordinates
+/// or powers too large: Exp's translation grows as |ρ|, its rotation is exact).
+pub(crate) fn finite_pose(p: Pose3) -> Result<Pose3, Error> {
+    let t = p.translation();
+    if p.rotation()
+        .to_array()
+        .iter()
+        .chain(&[t.x, t.y, t.z])
+        .all(|v| v.is_finite())
+    {
+        Ok(p)
+    } else {
+        Err(Error::NonFinite {
+            what: "result (the transform overflows: exponential coordinates too large)",
+        })
+    }
 }
 
 /// The 4×4 matrix (row-major) of an item.
@@ -323,6 +341,7 @@ impl RigidTransform {
                 fmt_shape(s)
             )
         })?;
+        check_finite(data(&t), 3, "translation")?;
         let rb = r.batch(py);
         let Some(out_b) = broadcast_shapes(&tb, &rb) else {
             return Err(PyValueError::new_err(format!(
@@ -370,7 +389,7 @@ impl RigidTransform {
                 });
             }
             let p: Pose3 = Pose3::exp([x[3], x[4], x[5], x[0], x[1], x[2]]);
-            put_pose(p, o);
+            put_pose(finite_pose(p)?, o);
             Ok(())
         })
     }
@@ -458,7 +477,13 @@ impl RigidTransform {
             n += b.first().copied().unwrap_or(1);
             all.extend_from_slice(&t.items(py));
         }
-        let shape = with_tail(&[n], &inner.unwrap_or_default());
+        let Some(inner) = inner else {
+            // as Rotation.concatenate and SciPy (which indexes the first element)
+            return Err(pyo3::exceptions::PyIndexError::new_err(
+                "need at least one RigidTransform to concatenate (list index out of range)",
+            ));
+        };
+        let shape = with_tail(&[n], &inner);
         let mut out = new_array(py, &with_tail(&shape, &[7]));
         data_mut(&mut out).copy_from_slice(&all);
         Ok(Self::wrap(out))
@@ -483,7 +508,15 @@ impl RigidTransform {
                 "Mean of an empty rotation set is undefined.",
             ));
         }
-        let groups = Groups::new(py, &batch, weights, axis)?;
+        let groups = Groups::new(py, &batch, weights, axis, true)?;
+        if let Some(w) = &groups.weights {
+            if groups.members().any(|g| g.iter().map(|&i| w[i]).sum::<f64>() == 0.0) {
+                // SciPy: numpy.average's error
+                return Err(pyo3::exceptions::PyZeroDivisionError::new_err(
+                    "Weights sum to zero, can't be normalized",
+                ));
+            }
+        }
         let rotations = self.rotation(py);
         let means = rotations.group_means(py, &groups)?;
         let items = &self.items(py);
@@ -607,6 +640,11 @@ impl RigidTransform {
             return Err(PyValueError::new_err("Array exponent must be a scalar"));
         }
         let n = nv[0];
+        if !n.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "Expected a finite exponent, got {n}."
+            )));
+        }
         Self::build(py, &self.batch(py), &self.items(py), 7, move |x, o| {
             let p = pose(x);
             let r = if n == 0.0 {
@@ -616,7 +654,7 @@ impl RigidTransform {
             } else if n == 1.0 {
                 p
             } else {
-                Pose3::exp(p.log().map(|v| v * n))
+                finite_pose(Pose3::exp(p.log().map(|v| v * n)))?
             };
             put_pose(r, o);
             Ok(())
@@ -643,6 +681,7 @@ impl RigidTransform {
                 fmt_shape(s)
             )
         })?;
+        check_finite(data(&v), 3, "vectors")?;
         let single = self.is_single(py);
         let single_vector = vb.is_empty();
         let tb = if single { vec![1] } else { self.batch(py) };

@@ -2,9 +2,9 @@
 
 use crate::batch_class::{batch_class_methods, copy_items, Stored};
 use crate::convert::{
-    broadcast_shapes, data, data_mut, f64_array, f64_scalar, fmt_shape, gather, map_broadcast,
-    map_chunks, map_infallible, map_items, new_array, num_or_shape, plain_error, shape_of,
-    shareable, try_map_broadcast, type_error, value_error, with_tail, Groups, Input,
+    broadcast_shapes, check_finite, data, data_mut, f64_array, f64_scalar, fmt_shape, gather,
+    map_broadcast, map_chunks, map_infallible, map_items, new_array, num_or_shape, plain_error,
+    shape_of, shareable, try_map_broadcast, type_error, value_error, with_tail, Groups, Input,
 };
 use crate::davenport;
 use crate::storage::{Snapshot, Storage};
@@ -22,7 +22,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// A single rotation or an N-D batch of them, stored as a contiguous float64 array of
 /// quaternions `(..., 4)`, scalar last. Create with the `from_*` methods, `identity`,
 /// `random`, `concatenate` or `align_vectors`.
-#[pyclass(module = "posekit", name = "Rotation", frozen)]
+#[pyclass(module = "posekit", name = "Rotation", frozen, sequence)]
 pub struct Rotation {
     /// `(..., 4)` quaternions `[x, y, z, w]`; shape `(4,)` for a single rotation. Private:
     /// every accessor returns a copy.
@@ -59,7 +59,11 @@ fn put_vec3(v: Vector3, o: &mut [f64]) {
 /// to rounding there, and a tenth of the cost of posekit's general normalisation.
 #[inline]
 pub(crate) fn compose(a: Quat, b: Quat) -> Quat {
-    let p = a.compose(b);
+    let p = hamilton(a, b);
+    if p.x() == 0.0 && p.y() == 0.0 && p.z() == 0.0 {
+        // exactly a multiple of ±1 (a rotation composed with its inverse): exactly ±1
+        return Quat::from_xyzw_unchecked(0.0, 0.0, 0.0, p.w().signum());
+    }
     let n2 = p.dot(p);
     let s = if (n2 - 1.0).abs() < 1e-8 {
         1.5 - 0.5 * n2
@@ -67,6 +71,21 @@ pub(crate) fn compose(a: Quat, b: Quat) -> Quat {
         1.0 / n2.sqrt()
     };
     Quat::from_xyzw_unchecked(p.x() * s, p.y() * s, p.z() * s, p.w() * s)
+}
+
+/// The Hamilton product (seed eq. 4.4) with its terms summed in the pairs that cancel
+/// exactly for `q⁻¹ ⊗ q` and `q ⊗ q⁻¹` (`w·x − x·w`, `y·z − z·y`): so the vector part of a
+/// rotation composed with its inverse is exactly 0 (a left-to-right sum rounds `w·y + x·z`
+/// first and leaves ~1e-17). No fused multiply-add, which would round only one product.
+#[inline]
+pub(crate) fn hamilton(a: Quat, b: Quat) -> Quat {
+    let ([ax, ay, az, aw], [bx, by, bz, bw]) = (a.to_array(), b.to_array());
+    Quat::from_xyzw_unchecked(
+        (aw * bx + ax * bw) + (ay * bz - az * by),
+        (aw * by + ay * bw) + (az * bx - ax * bz),
+        (aw * bz + az * bw) + (ax * by - ay * bx),
+        (aw * bw - ax * bx) - (ay * by + az * bz),
+    )
 }
 
 const DEG: f64 = PI / 180.0;
@@ -107,6 +126,69 @@ fn parse_seq(seq: &str, from: bool) -> PyResult<(EulerSeq, usize)> {
     };
     let s = std::str::from_utf8(&full).unwrap_or("xyz");
     Ok((EulerSeq::new(s).map_err(plain_error)?, n))
+}
+
+/// SciPy's warning where `align_vectors` has no unique optimum.
+const NOT_UNIQUE: &std::ffi::CStr =
+    c"Optimal rotation is not uniquely or poorly defined for the given sets of vectors.";
+
+/// `q` or `-q`: the sign SciPy's `from_matrix` gives (Shepperd's method: the component
+/// of largest magnitude, first of x, y, z, w on ties, is positive), which is the sign of
+/// SciPy's `align_vectors` (it builds the quaternion from the SVD's matrix).
+fn scipy_matrix_sign(q: Quat) -> Quat {
+    let c = q.to_array();
+    let mut k = 0;
+    // the decisions m00, m11, m22, tr are 2w²+2q_i²−1 and 4w²−1: compare q_i² and w²
+    for i in 1..4 {
+        if c[i].abs() > c[k].abs() {
+            k = i;
+        }
+    }
+    if c[k] < 0.0 {
+        -q
+    } else {
+        q
+    }
+}
+
+/// One optimal rotation where `align::align_vectors` finds none unique: the pair with an
+/// infinite weight (or else of largest w‖a‖‖b‖) aligned exactly by the shortest rotation,
+/// then the rotation about its direction that best fits the others, φ = atan2(Σ wᵢ (cᵢ ×
+/// aᵢ)·â, Σ wᵢ (cᵢ·aᵢ − (cᵢ·â)(aᵢ·â))) (SciPy's construction for a fixed pair; atan2(0, 0) =
+/// 0 where the others leave it free). rssd from the residuals, the infinite pair left out.
+fn one_optimal_alignment(
+    a: &[Vector3],
+    b: &[Vector3],
+    w: Option<&[f64]>,
+) -> Result<align::VectorAlignment<f64>, Error> {
+    let weight = |i: usize| w.map_or(1.0, |w| w[i]);
+    let primary = (0..a.len())
+        .max_by(|&i, &j| {
+            let key = |k: usize| weight(k) * a[k].norm() * b[k].norm();
+            key(i).total_cmp(&key(j))
+        })
+        .unwrap_or(0);
+    let q_pri = align::align_vectors(&a[primary..=primary], &b[primary..=primary], None)?.rotation;
+    let axis = a[primary].normalized()?;
+    let (mut sin, mut cos) = (0.0, 0.0);
+    for i in (0..a.len()).filter(|&i| i != primary) {
+        let c = q_pri * b[i];
+        sin += weight(i) * c.cross(a[i]).dot(axis);
+        cos += weight(i) * (c.dot(a[i]) - c.dot(axis) * a[i].dot(axis));
+    }
+    let rotation = Quat::from_rotvec(axis * sin.atan2(cos))? * q_pri;
+    let ssd: f64 = (0..a.len())
+        .filter(|&i| weight(i).is_finite())
+        .map(|i| {
+            let r = a[i] - rotation * b[i];
+            weight(i) * r.dot(r)
+        })
+        .sum();
+    Ok(align::VectorAlignment {
+        rotation,
+        rssd: ssd.sqrt(),
+        sensitivity: None,
+    })
 }
 
 const GIMBAL_LOCK: &std::ffi::CStr = c"Gimbal lock detected. Setting third angle to zero since it is not possible to uniquely determine all angles.";
@@ -616,18 +698,58 @@ impl Rotation {
         suppress_warnings: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let extrinsic = davenport::parse_order(order)?;
-        let axes = davenport::parse_axes(&f64_array(axes)?, true)?;
+        let axes = f64_array(axes)?;
         let unit = if degrees { 1.0 / DEG } else { 1.0 };
         let locked = AtomicBool::new(false);
-        let out = self.map_out(py, &[3], |q, o| {
-            let (a, lock) = davenport::from_quat(&axes, extrinsic, q);
+        let angles = |set: &[Vector3], q: Quat, o: &mut [f64]| {
+            let (a, lock) = davenport::from_quat(set, extrinsic, q);
             if lock {
                 locked.store(true, Ordering::Relaxed);
             }
             for (o, a) in o.iter_mut().zip(a) {
                 *o = a * unit;
             }
-        });
+        };
+        let out = if axes.ndim() > 2 {
+            // per-rotation axes (..., 3, 3), broadcast against the rotations (SciPy 1.17)
+            let (axes_batch, k, sets) = davenport::parse_axes_batch(&axes)?;
+            if k != 3 {
+                return Err(PyValueError::new_err(format!(
+                    "Expected 3 axes, got {}.",
+                    fmt_shape(axes.shape())
+                )));
+            }
+            let q = self.quats(py);
+            let rb = q.batch_or_one();
+            let batch = broadcast_shapes(&axes_batch, &rb).ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "Cannot broadcast axes of batch shape {} to {} rotations.",
+                    fmt_shape(&axes_batch),
+                    fmt_shape(&rb)
+                ))
+            })?;
+            let mut out = new_array(py, &with_tail(&batch, &[3]));
+            map_broadcast(
+                py,
+                &sets,
+                &axes_batch,
+                9,
+                &q,
+                &rb,
+                4,
+                data_mut(&mut out),
+                &batch,
+                3,
+                |set, x, o| {
+                    let set: Vec<Vector3> = set.chunks_exact(3).map(vec3).collect();
+                    angles(&set, quat(x), o);
+                },
+            );
+            out
+        } else {
+            let set = davenport::parse_axes(&axes, true)?;
+            self.map_out(py, &[3], |q, o| angles(&set, q, o))
+        };
         if locked.load(Ordering::Relaxed) && !suppress_warnings {
             warn_gimbal_lock(py)?;
         }
@@ -657,8 +779,9 @@ impl Rotation {
             items.push(r.clone());
         }
         if items.is_empty() {
-            return Err(PyValueError::new_err(
-                "need at least one Rotation to concatenate",
+            // SciPy indexes the first element: IndexError
+            return Err(pyo3::exceptions::PyIndexError::new_err(
+                "need at least one Rotation to concatenate (list index out of range)",
             ));
         }
         let tail = |b: Vec<usize>| {
@@ -703,6 +826,7 @@ impl Rotation {
         let (v, vb) = Self::input(vectors, 3, |s| {
             format!("Expected input of shape (..., 3), got {}.", fmt_shape(s))
         })?;
+        check_finite(data(&v), 3, "vectors")?;
         let single_vector = vb.is_empty();
         let single = self.is_single(py);
         let rb = if single { vec![1] } else { self.batch(py) };
@@ -807,6 +931,11 @@ impl Rotation {
             return Err(PyValueError::new_err("Array exponent must be a scalar"));
         }
         let n = nv[0];
+        if !n.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "Expected a finite exponent, got {n}."
+            )));
+        }
         Self::build(py, &self.batch(py), &self.quats(py), 4, move |x, o| {
             let q = quat(x);
             let p = if n == 0.0 {
@@ -873,7 +1002,7 @@ impl Rotation {
                 r.batch(py)
             }
         };
-        let (a, b) = (one(self), one(&other));
+        let (a, b) = (one(self), one(other));
         let out_b = broadcast_shapes(&a, &b).ok_or_else(|| {
             PyValueError::new_err(format!(
                 "Expected broadcastable shapes in both rotations, got {} rotations in first \
@@ -925,7 +1054,7 @@ impl Rotation {
                 "Mean of an empty rotation set is undefined.",
             ));
         }
-        let groups = Groups::new(py, &batch, weights, axis)?;
+        let groups = Groups::new(py, &batch, weights, axis, false)?;
         let means = self.group_means(py, &groups);
         Ok(Self::from_quats(py, &groups.out_batch, &means?))
     }
@@ -994,16 +1123,19 @@ impl Rotation {
 
     /// A finite rotation group: `"I"`, `"O"`, `"T"`, `"Dn"`, `"Cn"` (n ≥ 1) about `axis`.
     #[classmethod]
-    #[pyo3(signature = (group, axis = "Z"))]
+    #[pyo3(signature = (*args, **kwargs))]
     fn create_group<'py>(
         cls: &Bound<'py, PyType>,
-        group: &Bound<'py, PyAny>,
-        axis: &str,
+        args: &Bound<'py, PyTuple>,
+        kwargs: Option<&Bound<'py, pyo3::types::PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        // SciPy's signature and checks, in Python: `_groups.create_group(cls, group, axis="Z")`
         let py = cls.py();
+        let mut all = vec![cls.clone().into_any()];
+        all.extend(args.iter());
         py.import("posekit._groups")?
             .getattr("create_group")?
-            .call1((cls, group, axis))
+            .call(PyTuple::new(py, all)?, kwargs)
     }
 
     /// The identity: a single one, `num` of them, or a batch of `shape`.
@@ -1078,16 +1210,18 @@ impl Rotation {
     }
 
     /// The rotation that best takes the vectors `b` onto `a` (Wahba's problem), the root sum
-    /// of squared distances and, if `return_sensitivity`, the sensitivity matrix. Raises
-    /// `ValueError` where the rotation is not unique (SciPy warns and returns one).
+    /// of squared distances and, if `return_sensitivity`, the sensitivity matrix. Where the
+    /// optimum is not unique (all vectors parallel, ...) SciPy's `UserWarning` and one
+    /// optimal rotation; `strict=True` raises `ValueError` there instead.
     #[staticmethod]
-    #[pyo3(signature = (a, b, weights = None, return_sensitivity = false))]
+    #[pyo3(signature = (a, b, weights = None, return_sensitivity = false, *, strict = false))]
     fn align_vectors<'py>(
         py: Python<'py>,
         a: &Bound<'py, PyAny>,
         b: &Bound<'py, PyAny>,
         weights: Option<&Bound<'py, PyAny>>,
         return_sensitivity: bool,
+        strict: bool,
     ) -> PyResult<Bound<'py, PyTuple>> {
         let (a, b) = (f64_array(a)?, f64_array(b)?);
         let (sa, sb) = (shape_of(&a), shape_of(&b));
@@ -1167,17 +1301,40 @@ impl Rotation {
         }
         let va: Vec<Vector3> = data(&a).chunks_exact(3).map(vec3).collect();
         let vb: Vec<Vector3> = data(&b).chunks_exact(3).map(vec3).collect();
-        let sol = align::align_vectors(&va, &vb, w.as_deref()).map_err(|e| match e {
-            Error::ZeroNorm if n == 1 || infinite == 1 => {
-                PyValueError::new_err("Cannot align zero length primary vectors")
+        // SciPy's SVD branch (no single pair, no infinite weight) warns where the optimum
+        // is not unique; its other branch quietly takes φ = atan2(0, 0) = 0
+        let svd_branch = n > 1 && infinite == 0;
+        let sol = match align::align_vectors(&va, &vb, w.as_deref()) {
+            Err(Error::NoUniqueNearestRotation) if !strict => {
+                if return_sensitivity {
+                    return Err(PyValueError::new_err(
+                        "The sensitivity matrix is undefined: the optimal rotation is not \
+                         uniquely defined for the given sets of vectors.",
+                    ));
+                }
+                if svd_branch {
+                    PyErr::warn(py, &py.get_type::<PyUserWarning>(), NOT_UNIQUE, 1)?;
+                }
+                one_optimal_alignment(&va, &vb, w.as_deref()).map_err(plain_error)?
             }
-            Error::NoUniqueNearestRotation => PyValueError::new_err(
-                "Optimal rotation is not uniquely defined for the given sets of vectors \
-                 (SciPy warns and returns one of the optimal rotations; posekit refuses).",
-            ),
-            e => plain_error(e),
-        })?;
-        let rot = Self::from_quats(py, &[], &[sol.rotation])
+            r => r.map_err(|e| match e {
+                Error::ZeroNorm if n == 1 || infinite == 1 => {
+                    PyValueError::new_err("Cannot align zero length primary vectors")
+                }
+                Error::NoUniqueNearestRotation => PyValueError::new_err(
+                    "Optimal rotation is not uniquely defined for the given sets of vectors \
+                     (strict=True; without it SciPy's behaviour: a UserWarning and one of \
+                     the optimal rotations).",
+                ),
+                e => plain_error(e),
+            })?,
+        };
+        let rotation = if svd_branch {
+            scipy_matrix_sign(sol.rotation)
+        } else {
+            sol.rotation
+        };
+        let rot = Self::from_quats(py, &[], &[rotation])
             .into_pyobject(py)?
             .into_any();
         let rssd = f64_scalar(py, sol.rssd)?;

@@ -138,6 +138,12 @@ impl Slerp {
         Rotation::from_quats(py, &[k.len() - 1], &k[..k.len() - 1])
     }
 
+    /// Pickling: `Slerp(times, keys)` again (the same interpolant, bit for bit).
+    fn __getnewargs__<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArrayDyn<f64>>, Rotation) {
+        let k = self.inner.rotations();
+        (self.times(py), Rotation::from_quats(py, &[k.len()], k))
+    }
+
     /// The rotation vector of each interval, `log(R_i⁻¹ R_{i+1})`.
     #[getter]
     fn rotvecs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {

@@ -110,6 +110,11 @@ impl RotationSpline {
         Rotation::from_quats(py, &[k.len()], k)
     }
 
+    /// Pickling: `RotationSpline(times, rotations)` again (deterministic: the same spline).
+    fn __getnewargs__<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArrayDyn<f64>>, Rotation) {
+        (self.times(py), self.rotations(py))
+    }
+
     /// True if SciPy's angular-rate iteration met its tolerance (posekit's addition; when
     /// false, the acceleration jumps at interior keys, in SciPy too).
     #[getter]

@@ -76,6 +76,15 @@ impl Items {
     pub(crate) fn is_single(&self) -> bool {
         self.shape.len() == self.item_axes
     }
+
+    /// The batch shape, `[1]` for a single item (SciPy broadcasts a single item as one).
+    pub(crate) fn batch_or_one(&self) -> Vec<usize> {
+        if self.is_single() {
+            vec![1]
+        } else {
+            self.batch().to_vec()
+        }
+    }
 }
 
 /// What readers get: items that stay as they are while the reader holds them.

@@ -83,10 +83,10 @@ def test_so3_hat_vee_are_the_textbook_maps(rng):
         p = rng.normal(size=3)
         assert_close(mi @ p, np.cross(vi, p), 1e-15)
     assert np.array_equal(so3.vee(m), v)
-    # vee takes the skew-symmetric part of any matrix
+    # vee refuses a matrix that is not skew-symmetric (it used to drop the symmetric part)
     a = rng.normal(size=(4, 3, 3))
-    s = 0.5 * (a - np.swapaxes(a, -1, -2))
-    assert_close(so3.vee(a), np.stack([[x[2, 1], x[0, 2], x[1, 0]] for x in s]), 1e-15)
+    with pytest.raises(ValueError, match="skew"):
+        so3.vee(a)
 
 
 def test_so3_jacobians_match_finite_differences(rng):

@@ -88,3 +88,19 @@ def test_submodules_import_both_ways_and_stubs_cover_them():
                 for member in dir(obj):
                     if not member.startswith("_"):
                         assert f" {member}" in stub, f"{attr}.{member} missing from {name}.pyi"
+
+
+def test_runs_against_the_installed_wheel():
+    # run_tests.sh installs the built wheel into a fresh venv and says so: the package
+    # imported must be that installed one, not the sources under python/
+    import os
+
+    venv = os.environ.get("POSEKIT_EXPECT_INSTALLED")
+    if venv is None:
+        import pytest
+
+        pytest.skip("not run by run_tests.sh")
+    here = Path(posekit.__file__).resolve()
+    assert Path(venv).resolve() in here.parents, here
+    assert "site-packages" in here.parts
+    assert Path(posekit._posekit.__file__).suffix == ".so"

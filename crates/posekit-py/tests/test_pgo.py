@@ -66,7 +66,7 @@ def test_optimize_reaches_gtsam_optimum_on_small_grid(small):
     target = gtsam_optimum("smallGrid3D.g2o")
     assert r.cost <= target * (1 + 1e-6)
     assert r.cost >= target * (1 - 1e-4)  # a local optimum, not something else
-    assert r.objective == "full" and r.converged
+    assert r.objective == "information" and r.converged
     # the reported cost is the objective at the returned poses, by an independent call
     assert rel(g.evaluate(r.poses), r.cost) < 1e-12
     assert rel(r.evaluate(), r.cost) < 1e-12
@@ -82,7 +82,7 @@ def test_the_gauge_is_held(small):
     g, r = small
     assert r.gauge_ids == [0]
     assert np.allclose(r.poses[0], g.initial[0], rtol=0, atol=1e-15)
-    r2 = pgo.optimize(g, init="graph", continuation=False)
+    r2 = pgo.optimize(g, init="file", continuation=False)
     assert np.array_equal(r2.poses[0], g.initial[0])
     assert r2.cost <= gtsam_optimum("smallGrid3D.g2o") * (1 + 1e-6)
 
@@ -105,7 +105,7 @@ def test_written_poses_read_back_give_the_same_cost(small, tmp_path):
 
 def test_report(small):
     g, r = small
-    assert [s["objective"] for s in r.stages] == ["chordal", "full"]
+    assert [s["objective"] for s in r.stages] == ["chordal", "information"]
     assert sum(s["iterations"] for s in r.stages) == r.iterations
     assert r.stages[-1]["final_cost"] == pytest.approx(r.cost, rel=1e-12)
     assert r.termination in {"relative_decrease", "step_norm"}
@@ -114,7 +114,7 @@ def test_report(small):
     assert r.information_repaired == 0
     assert "stage 1 (full)" in r.summary()
     one = pgo.optimize(g, continuation=False)
-    assert [s["objective"] for s in one.stages] == ["full"]
+    assert [s["objective"] for s in one.stages] == ["information"]
     gn = pgo.optimize(g, method="gn")
     assert gn.cost <= gtsam_optimum("smallGrid3D.g2o") * (1 + 1e-6)
     robust = pgo.optimize(g, robust=("huber", 1.0), max_iterations=5)

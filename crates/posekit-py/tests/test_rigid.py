@@ -128,8 +128,6 @@ def test_identity_concatenate_indexing(rng):
     ("from_translation", [1, 2], ValueError, r"\(\.\.\., 3\), got \(2,\)"),
     ("from_exp_coords", [1, 2], ValueError, r"\(\.\.\., 6\), got \(2,\)"),
     ("from_dual_quat", [1, 2], ValueError, r"got \(2,\)"),
-    # SciPy silently returns the identity for a zero real part
-    ("from_dual_quat", np.zeros(8), ValueError, "zero norm"),
     ("from_rotation", 1, TypeError, "`Rotation` instance"),
 ])
 def test_errors(f, arg, exc, msg):

@@ -213,8 +213,9 @@ def test_align_vectors(rng):
     (([[1, 0, 0], [0, 1, 0]], [[0, 1, 0], [1, 0, 0]]), {"weights": [[1, 1]]}, "1 dimensional"),
     (([[1, 0, 0]], [[0, 1, 0]]), {"return_sensitivity": True}, "sensitivity"),
     (([0, 0, 0], [0, 1, 0]), {}, "zero length primary"),
-    # SciPy warns and returns one of infinitely many rotations; posekit refuses
-    (([[1, 0, 0], [2, 0, 0]], [[0, 1, 0], [0, 2, 0]]), {}, "not uniquely defined"),
+    # SciPy warns and returns one of infinitely many rotations (so does posekit); strict=True
+    # refuses
+    (([[1, 0, 0], [2, 0, 0]], [[0, 1, 0], [0, 2, 0]]), {"strict": True}, "not uniquely defined"),
 ])
 def test_align_vectors_errors(args, kw, msg):
     with pytest.raises(ValueError, match=msg):

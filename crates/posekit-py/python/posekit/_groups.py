@@ -57,7 +57,7 @@ def create_group(cls, group, axis="Z"):
     if not isinstance(group, str):
         raise ValueError("`group` argument must be a string")
     permitted = ["x", "y", "z", "X", "Y", "Z"]
-    if axis not in permitted:
+    if not isinstance(axis, str) or axis not in permitted:
         raise ValueError("`axis` must be one of " + ", ".join(permitted))
     if group in ("I", "O", "T"):
         symbol, order = group, 1

@@ -8,7 +8,8 @@ Conventions:
   ``VERTEX_SE3:QUAT``), 2D ``(n, 3)`` rows ``[x, y, θ]``; rows in vertex order (``ids``);
 * an edge ``[i, j]`` measures ``T_i⁻¹ T_j``; information matrices in the file's tangent
   order ``[tx ty tz rx ry rz]`` / ``[x y θ]``;
-* objectives: ``"full"`` = GTSAM's ``graph.error`` (½χ² with the SE(3)/SE(2) log residual;
+* objectives (the command line's names; the old ``"full"``, ``"half_chi2"``, ``"chi2"``,
+  ``init="spanning_tree"``/``"graph"`` still work with a ``DeprecationWarning``): ``"information"`` = GTSAM's ``graph.error`` (½χ² with the SE(3)/SE(2) log residual;
   the default), ``"g2o"`` = g2o's ``chi2()`` (no ½), ``"chordal"`` = SE-Sync's f,
   ``"geodesic"``;
 * the default pipeline: gauge (``FIX`` vertices, else the first vertex of each component
@@ -36,7 +37,7 @@ import numpy.typing as npt
 from posekit import RigidTransform
 
 _Array = npt.NDArray[np.float64]
-_Objective = Literal["full", "g2o", "chordal", "geodesic"]
+_Objective = Literal["information", "g2o", "chordal", "geodesic"]
 
 class PoseGraph:
     """A 2D or 3D pose graph as read by :func:`read_g2o` (immutable)."""
@@ -68,7 +69,7 @@ class PoseGraph:
     @property
     def initial(self) -> _Array | None:
         """The initial poses of the ``VERTEX`` lines, or ``None`` if the file has none."""
-    def evaluate(self, poses: npt.ArrayLike | RigidTransform, objective: _Objective = "full") -> float:
+    def evaluate(self, poses: npt.ArrayLike | RigidTransform, objective: _Objective = "information") -> float:
         """The value of ``objective`` at ``poses`` (``(n, 7)`` / ``(n, 3)``, or a
         ``RigidTransform`` of n transforms for a 3D graph)."""
     def write_g2o(self, path: str | PathLike[str]) -> None:
@@ -91,7 +92,7 @@ class OptimizeResult:
     @property
     def cost(self) -> float:
         """The requested objective at the result, without robust kernel (½χ² for
-        ``"full"``)."""
+        ``"information"``)."""
     @property
     def initial_cost(self) -> float:
         """The same objective at the initialisation."""
@@ -125,7 +126,7 @@ class OptimizeResult:
         """Information matrices that were not positive definite and were repaired."""
     def summary(self) -> str:
         """The solver's multi-line summary."""
-    def evaluate(self, objective: _Objective = "full") -> float:
+    def evaluate(self, objective: _Objective = "information") -> float:
         """The value of ``objective`` at ``poses``."""
     def write_g2o(self, path: str | PathLike[str]) -> None:
         """Writes the graph with the optimised poses as its ``VERTEX`` lines."""
@@ -137,9 +138,9 @@ def read_g2o(path: str | PathLike[str]) -> PoseGraph:
 def optimize(
     graph: PoseGraph,
     *,
-    objective: _Objective = "full",
+    objective: _Objective = "information",
     method: Literal["lm", "gn"] = "lm",
-    init: Literal["chordal", "spanning_tree", "graph"] = "chordal",
+    init: Literal["chordal", "odometry", "file"] = "chordal",
     continuation: bool = True,
     robust: tuple[Literal["huber", "cauchy"], float] | None = None,
     max_iterations: int = 100,
@@ -152,7 +153,7 @@ def optimize(
     information_repair: Literal["nearest", "block_diagonal", "refuse"] = "nearest",
     callback: Callable[[dict[str, Any]], object] | None = None,
 ) -> OptimizeResult:
-    """Optimises the graph. ``init="graph"`` starts from the file's poses;
+    """Optimises the graph. ``init="file"`` starts from the file's poses, ``"odometry"`` from the odometry composed along a spanning tree;
     ``max_iterations`` and the tolerances apply to each stage; ``robust`` weighs every edge
     by Huber's or Cauchy's kernel (k in standard deviations, as GTSAM and Ceres);
     ``initial_lambda`` is LM's first λ (relative to H's diagonal), ``refinement_lambda`` that
@@ -163,6 +164,6 @@ def optimize(
     returns (later reports are not delivered)."""
 
 def evaluate(
-    graph: PoseGraph, poses: npt.ArrayLike | RigidTransform, objective: _Objective = "full"
+    graph: PoseGraph, poses: npt.ArrayLike | RigidTransform, objective: _Objective = "information"
 ) -> float:
     """``graph.evaluate(poses, objective)``."""
