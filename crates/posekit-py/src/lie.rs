@@ -6,13 +6,19 @@
 //! batch shape (or a `Rotation` / `RigidTransform` of it). The SE(3) tangent is posekit's
 //! `[ρ, φ]`, translation part first (SciPy's `exp_coords` are `[φ, ρ]`). Non-finite input
 //! raises `ValueError` naming the (flat) index of the first bad item.
+//!
+//! Both modules come from one table: [`Group`] says what each group's items are and which
+//! core function each entry calls, the generic functions below do the batch work once, and
+//! [`lie_module!`] writes the eleven Python functions of a group from them.
 
+use crate::batch_class::Stored;
 use crate::convert::{
     broadcast_shapes, check_finite, data, data_mut, f64_array, fmt_shape, map_infallible,
     map_items, new_array, shape_of, try_map_broadcast, type_error, value_error, with_tail, Input,
 };
 use crate::rigid::{finite_pose, pose, put_pose, RigidTransform};
 use crate::rotation::{put_quat, quat, Rotation};
+use crate::storage::Snapshot;
 use numpy::PyArrayDyn;
 use posekit::so3::lie as so3;
 use posekit::{Error, Pose3, Quat, Vector3};
@@ -43,27 +49,23 @@ fn read_items<'py>(
     Ok((a, shape[..shape.len() - k].to_vec()))
 }
 
-/// `obj` as a `Rotation`, or a `TypeError` naming the argument.
-pub(crate) fn rotation_arg<'a, 'py>(
-    obj: &'a Bound<'py, PyAny>,
-    name: &str,
-) -> PyResult<&'a Bound<'py, Rotation>> {
-    obj.cast::<Rotation>().map_err(|_| {
-        type_error(format!(
-            "Expected `{name}` to be a `Rotation` instance, got {}.",
-            type_name(obj)
-        ))
-    })
-}
-
 /// `obj` as a `RigidTransform`, or a `TypeError` naming the argument.
 pub(crate) fn transform_arg<'a, 'py>(
     obj: &'a Bound<'py, PyAny>,
     name: &str,
 ) -> PyResult<&'a Bound<'py, RigidTransform>> {
-    obj.cast::<RigidTransform>().map_err(|_| {
+    class_arg(obj, name)
+}
+
+/// `obj` as a `T`, or a `TypeError` naming the argument.
+fn class_arg<'a, 'py, T: Stored>(
+    obj: &'a Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<&'a Bound<'py, T>> {
+    obj.cast::<T>().map_err(|_| {
         type_error(format!(
-            "Expected `{name}` to be a `RigidTransform` instance, got {}.",
+            "Expected `{name}` to be a `{}` instance, got {}.",
+            T::CLASS,
             type_name(obj)
         ))
     })
@@ -77,23 +79,25 @@ pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
         .unwrap_or_default()
 }
 
-/// Runs a fallible map from `(..., iw)` items to a new array of `batch + tail`.
-fn map_new<'py, F>(
-    py: Python<'py>,
-    input: &[f64],
-    iw: usize,
-    batch: &[usize],
-    tail: &[usize],
-    f: F,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
-where
-    F: Fn(&[f64], &mut [f64]) -> Result<(), Error> + Sync + Send,
-{
-    let mut out = new_array(py, &with_tail(batch, tail));
-    let count = batch.iter().product();
-    map_items(py, input, iw, data_mut(&mut out), tail.iter().product(), f)
-        .map_err(|(i, e)| value_error(e, i, count))?;
-    Ok(out)
+/// The broadcast batch shape, or numpy's error.
+fn broadcast(a: &[usize], b: &[usize]) -> PyResult<Vec<usize>> {
+    broadcast_shapes(a, b).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "shape mismatch: batch shapes {} and {} cannot be broadcast to a single shape.",
+            fmt_shape(a),
+            fmt_shape(b)
+        ))
+    })
+}
+
+#[inline]
+fn vec3(s: &[f64]) -> Vector3 {
+    Vector3::new(s[0], s[1], s[2])
+}
+
+#[inline]
+fn tau6(s: &[f64]) -> [f64; 6] {
+    [s[0], s[1], s[2], s[3], s[4], s[5]]
 }
 
 /// Copies a row-major R×C matrix into an output item.
@@ -101,7 +105,7 @@ fn put_matrix<const R: usize, const C: usize>(m: &[[f64; C]; R], o: &mut [f64]) 
     o.copy_from_slice(m.as_flattened());
 }
 
-/// The error of an inverse Jacobian that overflowed: θ at (or rounding-close to) 2πk.
+/// The error of an inverse Jacobian at its poles: θ at (or rounding-close to) 2πk.
 const SINGULAR: Error = Error::Degenerate {
     what: "the inverse Jacobian is singular at rotation angles 2πk, k ≠ 0",
 };
@@ -145,457 +149,458 @@ fn check_skew(m: &[f64], stride: usize) -> Result<(), Error> {
     Ok(())
 }
 
-#[inline]
-fn vec3(s: &[f64]) -> Vector3 {
-    Vector3::new(s[0], s[1], s[2])
-}
-
-#[inline]
-fn tau6(s: &[f64]) -> [f64; 6] {
-    [s[0], s[1], s[2], s[3], s[4], s[5]]
-}
-
-/// A 3-vector function of a tangent `(..., 3)`, as a `(..., 3, 3)` array (finite input
-/// checked first; with `singular` the output is checked too).
-fn so3_matrix_fn<'py>(
-    py: Python<'py>,
-    phi: &Bound<'py, PyAny>,
-    singular: bool,
-    f: fn(Vector3) -> [[f64; 3]; 3],
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let (a, batch) = read_items(phi, &[3], "rotvec")?;
-    check_finite(data(&a), 3, "rotation vector")?;
-    map_new(py, data(&a), 3, &batch, &[3, 3], move |x, o| {
-        put_matrix(&f(vec3(x)), o);
-        if singular {
-            check_singular(vec3(x), o)
-        } else {
-            Ok(())
-        }
-    })
-}
-
-/// The SE(3) analogue of [`so3_matrix_fn`]: `(..., 6)` → `(..., 6, 6)`.
-fn se3_matrix_fn<'py>(
-    py: Python<'py>,
-    tau: &Bound<'py, PyAny>,
-    singular: bool,
-    f: fn([f64; 6]) -> [[f64; 6]; 6],
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let (a, batch) = read_items(tau, &[6], "tangent")?;
-    check_finite(data(&a), 6, "tangent")?;
-    map_new(py, data(&a), 6, &batch, &[6, 6], move |x, o| {
-        put_matrix(&f(tau6(x)), o);
-        if singular {
-            check_singular(vec3(&x[3..]), o)
-        } else {
-            Ok(())
-        }
-    })
-}
-
 // ---------------------------------------------------------------------------------------
-// SO(3)
+// The table: what each group is
 // ---------------------------------------------------------------------------------------
 
-/// `so3.exp(rotvec)`: the rotations `Exp(φ)` of rotation vectors `(..., 3)`.
-#[pyfunction]
-#[pyo3(name = "exp")]
-fn so3_exp(py: Python<'_>, rotvec: &Bound<'_, PyAny>) -> PyResult<Rotation> {
-    let (a, batch) = read_items(rotvec, &[3], "rotvec")?;
-    check_finite(data(&a), 3, "rotation vector")?;
-    Rotation::build(py, &batch, data(&a), 3, |x, o| {
-        put_quat(Quat::exp(vec3(x)), o);
+/// The four Jacobians of Exp.
+#[derive(Clone, Copy)]
+enum Jacobian {
+    Right,
+    Left,
+    RightInv,
+    LeftInv,
+}
+
+impl Jacobian {
+    /// The inverses have poles (see [`check_singular`]).
+    fn singular(self) -> bool {
+        matches!(self, Jacobian::RightInv | Jacobian::LeftInv)
+    }
+}
+
+/// A Lie group of the Python API: its class, item widths and the core function of each
+/// table entry (every slice is one item, every output slice one output item).
+trait Group {
+    /// `Rotation` or `RigidTransform`.
+    type Class: Stored;
+    /// Tangent width (3, 6).
+    const DOF: usize;
+    /// The side of the hat matrix (3, 4).
+    const HAT: usize;
+    /// The tangent in messages.
+    const TANGENT: &'static str;
+    /// The Python name of the tangent argument.
+    const TANGENT_ARG: &'static str;
+    /// The Python name of the group-element argument.
+    const ELEMENT_ARG: &'static str;
+    /// Exp: tangent → stored item.
+    fn exp(t: &[f64], o: &mut [f64]) -> Result<(), Error>;
+    /// Log: stored item → tangent.
+    fn log(x: &[f64], o: &mut [f64]);
+    /// hat: tangent → matrix.
+    fn hat(t: &[f64], o: &mut [f64]);
+    /// vee: matrix → tangent (after checking the matrix's structure).
+    fn vee(m: &[f64], o: &mut [f64]) -> Result<(), Error>;
+    /// A Jacobian of Exp at a tangent, `(DOF, DOF)`.
+    fn jacobian(j: Jacobian, t: &[f64], o: &mut [f64]);
+    /// The rotation vector part φ of a tangent (for the poles of the inverses).
+    fn phi(t: &[f64]) -> Vector3;
+    /// The adjoint matrix `(DOF, DOF)` of a stored item.
+    fn adjoint(x: &[f64], o: &mut [f64]);
+    /// `x ∘ Exp(t)` as a stored item.
+    fn rplus(x: &[f64], t: &[f64], o: &mut [f64]) -> Result<(), Error>;
+    /// `Log(y⁻¹ ∘ x)`.
+    fn rminus(x: &[f64], y: &[f64], o: &mut [f64]);
+    /// An object over a fresh storage array.
+    fn wrap(a: Bound<'_, PyArrayDyn<f64>>) -> Self::Class {
+        Self::Class::from_storage(a)
+    }
+}
+
+/// SO(3): `Rotation`, rotation vectors.
+struct So3;
+
+impl Group for So3 {
+    type Class = Rotation;
+    const DOF: usize = 3;
+    const HAT: usize = 3;
+    const TANGENT: &'static str = "rotation vector";
+    const TANGENT_ARG: &'static str = "rotvec";
+    const ELEMENT_ARG: &'static str = "rotation";
+    fn exp(t: &[f64], o: &mut [f64]) -> Result<(), Error> {
+        put_quat(Quat::exp(vec3(t)), o);
         Ok(())
-    })
-}
-
-/// `so3.log(rotation)`: the rotation vectors `Log(R)` `(..., 3)`, angle in [0, π].
-#[pyfunction]
-#[pyo3(name = "log")]
-fn so3_log<'py>(
-    py: Python<'py>,
-    rotation: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let r = rotation_arg(rotation, "rotation")?.get();
-    let mut out = new_array(py, &with_tail(&r.batch(py), &[3]));
-    map_infallible(py, &r.quats(py), 4, data_mut(&mut out), 3, |x, o| {
+    }
+    fn log(x: &[f64], o: &mut [f64]) {
         let v = quat(x).log();
         o.copy_from_slice(&[v.x, v.y, v.z]);
-    });
-    Ok(out)
-}
-
-/// `so3.hat(rotvec)`: the skew-symmetric matrices `[φ]×` `(..., 3, 3)`.
-#[pyfunction]
-#[pyo3(name = "hat")]
-fn so3_hat<'py>(
-    py: Python<'py>,
-    rotvec: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    so3_matrix_fn(py, rotvec, false, so3::hat)
-}
-
-/// `so3.vee(matrix)`: the vectors of the skew-symmetric parts of `(..., 3, 3)` matrices.
-#[pyfunction]
-#[pyo3(name = "vee")]
-fn so3_vee<'py>(
-    py: Python<'py>,
-    matrix: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let (a, batch) = read_items(matrix, &[3, 3], "matrix")?;
-    check_finite(data(&a), 9, "matrix")?;
-    map_new(py, data(&a), 9, &batch, &[3], |x, o| {
-        check_skew(x, 3)?;
-        let v = so3::vee([[x[0], x[1], x[2]], [x[3], x[4], x[5]], [x[6], x[7], x[8]]]);
+    }
+    fn hat(t: &[f64], o: &mut [f64]) {
+        put_matrix(&so3::hat(vec3(t)), o);
+    }
+    fn vee(m: &[f64], o: &mut [f64]) -> Result<(), Error> {
+        check_skew(m, 3)?;
+        let v = so3::vee([[m[0], m[1], m[2]], [m[3], m[4], m[5]], [m[6], m[7], m[8]]]);
         o.copy_from_slice(&[v.x, v.y, v.z]);
         Ok(())
-    })
-}
-
-/// `so3.right_jacobian(rotvec)`: `Jr(φ)` `(..., 3, 3)`.
-#[pyfunction]
-#[pyo3(name = "right_jacobian")]
-fn so3_right_jacobian<'py>(
-    py: Python<'py>,
-    rotvec: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    so3_matrix_fn(py, rotvec, false, so3::right_jacobian)
-}
-
-/// `so3.left_jacobian(rotvec)`: `Jl(φ)` `(..., 3, 3)`.
-#[pyfunction]
-#[pyo3(name = "left_jacobian")]
-fn so3_left_jacobian<'py>(
-    py: Python<'py>,
-    rotvec: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    so3_matrix_fn(py, rotvec, false, so3::left_jacobian)
-}
-
-/// `so3.right_jacobian_inv(rotvec)`: `Jr⁻¹(φ)` `(..., 3, 3)`.
-#[pyfunction]
-#[pyo3(name = "right_jacobian_inv")]
-fn so3_right_jacobian_inv<'py>(
-    py: Python<'py>,
-    rotvec: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    so3_matrix_fn(py, rotvec, true, so3::right_jacobian_inv)
-}
-
-/// `so3.left_jacobian_inv(rotvec)`: `Jl⁻¹(φ)` `(..., 3, 3)`.
-#[pyfunction]
-#[pyo3(name = "left_jacobian_inv")]
-fn so3_left_jacobian_inv<'py>(
-    py: Python<'py>,
-    rotvec: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    so3_matrix_fn(py, rotvec, true, so3::left_jacobian_inv)
-}
-
-/// `so3.adjoint(rotation)`: `Ad(R) = R` `(..., 3, 3)`.
-#[pyfunction]
-#[pyo3(name = "adjoint")]
-fn so3_adjoint<'py>(
-    py: Python<'py>,
-    rotation: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let r = rotation_arg(rotation, "rotation")?.get();
-    let mut out = new_array(py, &with_tail(&r.batch(py), &[3, 3]));
-    map_infallible(py, &r.quats(py), 4, data_mut(&mut out), 9, |x, o| {
+    }
+    fn jacobian(j: Jacobian, t: &[f64], o: &mut [f64]) {
+        let f = match j {
+            Jacobian::Right => so3::right_jacobian,
+            Jacobian::Left => so3::left_jacobian,
+            Jacobian::RightInv => so3::right_jacobian_inv,
+            Jacobian::LeftInv => so3::left_jacobian_inv,
+        };
+        put_matrix(&f(vec3(t)), o);
+    }
+    fn phi(t: &[f64]) -> Vector3 {
+        vec3(t)
+    }
+    fn adjoint(x: &[f64], o: &mut [f64]) {
         put_matrix(&quat(x).adjoint(), o);
-    });
-    Ok(out)
-}
-
-/// `so3.rplus(rotation, rotvec)`: `R ∘ Exp(φ)` (batch shapes broadcast).
-#[pyfunction]
-#[pyo3(name = "rplus")]
-fn so3_rplus(
-    py: Python<'_>,
-    rotation: &Bound<'_, PyAny>,
-    rotvec: &Bound<'_, PyAny>,
-) -> PyResult<Rotation> {
-    let r = rotation_arg(rotation, "rotation")?.get();
-    let (a, tb) = read_items(rotvec, &[3], "rotvec")?;
-    check_finite(data(&a), 3, "rotation vector")?;
-    let rb = r.batch(py);
-    let batch = broadcast(&rb, &tb)?;
-    let mut out = new_array(py, &with_tail(&batch, &[4]));
-    let _ = try_map_broadcast::<std::convert::Infallible, _>(
-        py,
-        (&r.quats(py), &rb, 4),
-        (data(&a), &tb, 3),
-        data_mut(&mut out),
-        &batch,
-        4,
-        |q, v, o| {
-            put_quat(quat(q).rplus(vec3(v)), o);
-            Ok(())
-        },
-    );
-    Ok(Rotation::wrap(out))
-}
-
-/// `so3.rminus(a, b)`: `a ⊖ b = Log(b⁻¹ ∘ a)` `(..., 3)` (batch shapes broadcast).
-#[pyfunction]
-#[pyo3(name = "rminus")]
-fn so3_rminus<'py>(
-    py: Python<'py>,
-    a: &Bound<'py, PyAny>,
-    b: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let ra = rotation_arg(a, "a")?.get();
-    let rb = rotation_arg(b, "b")?.get();
-    let (sa, sb) = (ra.batch(py), rb.batch(py));
-    let batch = broadcast(&sa, &sb)?;
-    let mut out = new_array(py, &with_tail(&batch, &[3]));
-    let _ = try_map_broadcast::<std::convert::Infallible, _>(
-        py,
-        (&ra.quats(py), &sa, 4),
-        (&rb.quats(py), &sb, 4),
-        data_mut(&mut out),
-        &batch,
-        3,
-        |x, y, o| {
-            let v = quat(x).rminus(quat(y));
-            o.copy_from_slice(&[v.x, v.y, v.z]);
-            Ok(())
-        },
-    );
-    Ok(out)
-}
-
-/// The broadcast batch shape, or numpy's error.
-fn broadcast(a: &[usize], b: &[usize]) -> PyResult<Vec<usize>> {
-    broadcast_shapes(a, b).ok_or_else(|| {
-        PyValueError::new_err(format!(
-            "shape mismatch: batch shapes {} and {} cannot be broadcast to a single shape.",
-            fmt_shape(a),
-            fmt_shape(b)
-        ))
-    })
-}
-
-// ---------------------------------------------------------------------------------------
-// SE(3)
-// ---------------------------------------------------------------------------------------
-
-/// `se3.exp(tangent)`: the transforms `Exp([ρ, φ])` of tangents `(..., 6)`.
-#[pyfunction]
-#[pyo3(name = "exp")]
-fn se3_exp(py: Python<'_>, tangent: &Bound<'_, PyAny>) -> PyResult<RigidTransform> {
-    let (a, batch) = read_items(tangent, &[6], "tangent")?;
-    check_finite(data(&a), 6, "tangent")?;
-    RigidTransform::build(py, &batch, data(&a), 6, |x, o| {
-        put_pose(finite_pose(Pose3::exp(tau6(x)))?, o);
+    }
+    fn rplus(x: &[f64], t: &[f64], o: &mut [f64]) -> Result<(), Error> {
+        put_quat(quat(x).rplus(vec3(t)), o);
         Ok(())
-    })
+    }
+    fn rminus(x: &[f64], y: &[f64], o: &mut [f64]) {
+        let v = quat(x).rminus(quat(y));
+        o.copy_from_slice(&[v.x, v.y, v.z]);
+    }
 }
 
-/// `se3.log(transform)`: the tangents `[ρ, φ]` `(..., 6)`.
-#[pyfunction]
-#[pyo3(name = "log")]
-fn se3_log<'py>(
-    py: Python<'py>,
-    transform: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let t = transform_arg(transform, "transform")?.get();
-    let mut out = new_array(py, &with_tail(&t.batch(py), &[6]));
-    map_infallible(py, &t.items(py), 7, data_mut(&mut out), 6, |x, o| {
+/// SE(3): `RigidTransform`, tangents `[ρ, φ]`.
+struct Se3;
+
+impl Group for Se3 {
+    type Class = RigidTransform;
+    const DOF: usize = 6;
+    const HAT: usize = 4;
+    const TANGENT: &'static str = "tangent";
+    const TANGENT_ARG: &'static str = "tangent";
+    const ELEMENT_ARG: &'static str = "transform";
+    fn exp(t: &[f64], o: &mut [f64]) -> Result<(), Error> {
+        put_pose(finite_pose(Pose3::exp(tau6(t)))?, o);
+        Ok(())
+    }
+    fn log(x: &[f64], o: &mut [f64]) {
         o.copy_from_slice(&pose(x).log());
-    });
-    Ok(out)
-}
-
-/// `se3.hat(tangent)`: the twist matrices `[[hat(φ), ρ], [0, 0]]` `(..., 4, 4)`.
-#[pyfunction]
-#[pyo3(name = "hat")]
-fn se3_hat<'py>(
-    py: Python<'py>,
-    tangent: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let (a, batch) = read_items(tangent, &[6], "tangent")?;
-    check_finite(data(&a), 6, "tangent")?;
-    map_new(py, data(&a), 6, &batch, &[4, 4], |x, o| {
-        put_matrix(&posekit::se3::hat(tau6(x)), o);
-        Ok(())
-    })
-}
-
-/// `se3.vee(matrix)`: the tangents `[ρ, φ]` `(..., 6)` of `(..., 4, 4)` twist matrices.
-#[pyfunction]
-#[pyo3(name = "vee")]
-fn se3_vee<'py>(
-    py: Python<'py>,
-    matrix: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let (a, batch) = read_items(matrix, &[4, 4], "matrix")?;
-    check_finite(data(&a), 16, "matrix")?;
-    map_new(py, data(&a), 16, &batch, &[6], |x, o| {
-        check_skew(x, 4)?;
-        if x[12..] != [0.0; 4] {
+    }
+    fn hat(t: &[f64], o: &mut [f64]) {
+        put_matrix(&posekit::se3::hat(tau6(t)), o);
+    }
+    fn vee(m: &[f64], o: &mut [f64]) -> Result<(), Error> {
+        check_skew(m, 4)?;
+        if m[12..] != [0.0; 4] {
             return Err(Error::Degenerate {
                 what: "the last row of a twist matrix must be [0, 0, 0, 0]",
             });
         }
-        let m = [
-            [x[0], x[1], x[2], x[3]],
-            [x[4], x[5], x[6], x[7]],
-            [x[8], x[9], x[10], x[11]],
-            [x[12], x[13], x[14], x[15]],
+        let rows = [
+            [m[0], m[1], m[2], m[3]],
+            [m[4], m[5], m[6], m[7]],
+            [m[8], m[9], m[10], m[11]],
+            [m[12], m[13], m[14], m[15]],
         ];
-        o.copy_from_slice(&posekit::se3::vee(m));
+        o.copy_from_slice(&posekit::se3::vee(rows));
+        Ok(())
+    }
+    fn jacobian(j: Jacobian, t: &[f64], o: &mut [f64]) {
+        let f = match j {
+            Jacobian::Right => <Pose3>::right_jacobian,
+            Jacobian::Left => <Pose3>::left_jacobian,
+            Jacobian::RightInv => <Pose3>::right_jacobian_inv,
+            Jacobian::LeftInv => <Pose3>::left_jacobian_inv,
+        };
+        put_matrix(&f(tau6(t)), o);
+    }
+    fn phi(t: &[f64]) -> Vector3 {
+        vec3(&t[3..])
+    }
+    fn adjoint(x: &[f64], o: &mut [f64]) {
+        put_matrix(&pose(x).adjoint(), o);
+    }
+    fn rplus(x: &[f64], t: &[f64], o: &mut [f64]) -> Result<(), Error> {
+        put_pose(finite_pose(pose(x).rplus(tau6(t)))?, o);
+        Ok(())
+    }
+    fn rminus(x: &[f64], y: &[f64], o: &mut [f64]) {
+        o.copy_from_slice(&pose(x).rminus(pose(y)));
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The batch work, once for both groups
+// ---------------------------------------------------------------------------------------
+
+/// Tangents `(..., DOF)`, checked finite.
+fn tangents<'py, G: Group>(obj: &Bound<'py, PyAny>) -> PyResult<(Input<'py>, Vec<usize>)> {
+    let (a, batch) = read_items(obj, &[G::DOF], G::TANGENT_ARG)?;
+    check_finite(data(&a), G::DOF, G::TANGENT)?;
+    Ok((a, batch))
+}
+
+/// The items of a group-element argument.
+fn elements<G: Group>(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Snapshot> {
+    Ok(class_arg::<G::Class>(obj, name)?.get().snapshot(py))
+}
+
+/// Runs a fallible map from `(..., iw)` items to a new array of `batch + tail`.
+fn map_new<'py, F>(
+    py: Python<'py>,
+    input: &[f64],
+    iw: usize,
+    batch: &[usize],
+    tail: &[usize],
+    f: F,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
+where
+    F: Fn(&[f64], &mut [f64]) -> Result<(), Error> + Sync + Send,
+{
+    let mut out = new_array(py, &with_tail(batch, tail));
+    let count = batch.iter().product();
+    map_items(py, input, iw, data_mut(&mut out), tail.iter().product(), f)
+        .map_err(|(i, e)| value_error(e, i, count))?;
+    Ok(out)
+}
+
+/// An infallible map from the items of an element snapshot to `batch + tail`.
+fn map_elements<'py>(
+    py: Python<'py>,
+    s: &Snapshot,
+    tail: &[usize],
+    f: impl Fn(&[f64], &mut [f64]) + Sync + Send,
+) -> Bound<'py, PyArrayDyn<f64>> {
+    let w = s.shape()[s.shape().len() - 1];
+    let mut out = new_array(py, &with_tail(s.batch(), tail));
+    map_infallible(py, s, w, data_mut(&mut out), tail.iter().product(), f);
+    out
+}
+
+fn exp<G: Group>(py: Python<'_>, tangent: &Bound<'_, PyAny>) -> PyResult<G::Class> {
+    let (a, batch) = tangents::<G>(tangent)?;
+    let w = G::Class::WIDTH;
+    Ok(G::wrap(map_new(
+        py,
+        data(&a),
+        G::DOF,
+        &batch,
+        &[w],
+        G::exp,
+    )?))
+}
+
+fn log<'py, G: Group>(
+    py: Python<'py>,
+    element: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let s = elements::<G>(py, element, G::ELEMENT_ARG)?;
+    Ok(map_elements(py, &s, &[G::DOF], G::log))
+}
+
+fn hat<'py, G: Group>(
+    py: Python<'py>,
+    tangent: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let (a, batch) = tangents::<G>(tangent)?;
+    map_new(py, data(&a), G::DOF, &batch, &[G::HAT, G::HAT], |x, o| {
+        G::hat(x, o);
         Ok(())
     })
 }
 
-/// `se3.right_jacobian(tangent)`: `Jr([ρ, φ])` `(..., 6, 6)`.
-#[pyfunction]
-#[pyo3(name = "right_jacobian")]
-fn se3_right_jacobian<'py>(
+fn vee<'py, G: Group>(
+    py: Python<'py>,
+    matrix: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let (a, batch) = read_items(matrix, &[G::HAT, G::HAT], "matrix")?;
+    check_finite(data(&a), G::HAT * G::HAT, "matrix")?;
+    map_new(py, data(&a), G::HAT * G::HAT, &batch, &[G::DOF], G::vee)
+}
+
+fn jacobian<'py, G: Group>(
     py: Python<'py>,
     tangent: &Bound<'py, PyAny>,
+    which: Jacobian,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    se3_matrix_fn(py, tangent, false, <Pose3>::right_jacobian)
+    let (a, batch) = tangents::<G>(tangent)?;
+    map_new(py, data(&a), G::DOF, &batch, &[G::DOF, G::DOF], |x, o| {
+        G::jacobian(which, x, o);
+        if which.singular() {
+            check_singular(G::phi(x), o)
+        } else {
+            Ok(())
+        }
+    })
 }
 
-/// `se3.left_jacobian(tangent)`: `Jl([ρ, φ])` `(..., 6, 6)`.
-#[pyfunction]
-#[pyo3(name = "left_jacobian")]
-fn se3_left_jacobian<'py>(
+fn adjoint<'py, G: Group>(
     py: Python<'py>,
-    tangent: &Bound<'py, PyAny>,
+    element: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    se3_matrix_fn(py, tangent, false, <Pose3>::left_jacobian)
+    let s = elements::<G>(py, element, G::ELEMENT_ARG)?;
+    Ok(map_elements(py, &s, &[G::DOF, G::DOF], G::adjoint))
 }
 
-/// `se3.right_jacobian_inv(tangent)`: `Jr⁻¹([ρ, φ])` `(..., 6, 6)`.
-#[pyfunction]
-#[pyo3(name = "right_jacobian_inv")]
-fn se3_right_jacobian_inv<'py>(
-    py: Python<'py>,
-    tangent: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    se3_matrix_fn(py, tangent, true, <Pose3>::right_jacobian_inv)
-}
-
-/// `se3.left_jacobian_inv(tangent)`: `Jl⁻¹([ρ, φ])` `(..., 6, 6)`.
-#[pyfunction]
-#[pyo3(name = "left_jacobian_inv")]
-fn se3_left_jacobian_inv<'py>(
-    py: Python<'py>,
-    tangent: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    se3_matrix_fn(py, tangent, true, <Pose3>::left_jacobian_inv)
-}
-
-/// `se3.adjoint(transform)`: `Ad(T) = [[R, [t]× R], [0, R]]` `(..., 6, 6)`.
-#[pyfunction]
-#[pyo3(name = "adjoint")]
-fn se3_adjoint<'py>(
-    py: Python<'py>,
-    transform: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let t = transform_arg(transform, "transform")?.get();
-    let mut out = new_array(py, &with_tail(&t.batch(py), &[6, 6]));
-    map_infallible(py, &t.items(py), 7, data_mut(&mut out), 36, |x, o| {
-        put_matrix(&pose(x).adjoint(), o);
-    });
-    Ok(out)
-}
-
-/// `se3.rplus(transform, tangent)`: `T ∘ Exp([ρ, φ])` (batch shapes broadcast).
-#[pyfunction]
-#[pyo3(name = "rplus")]
-fn se3_rplus(
+fn rplus<G: Group>(
     py: Python<'_>,
-    transform: &Bound<'_, PyAny>,
+    element: &Bound<'_, PyAny>,
     tangent: &Bound<'_, PyAny>,
-) -> PyResult<RigidTransform> {
-    let t = transform_arg(transform, "transform")?.get();
-    let (a, ab) = read_items(tangent, &[6], "tangent")?;
-    check_finite(data(&a), 6, "tangent")?;
-    let tb = t.batch(py);
-    let batch = broadcast(&tb, &ab)?;
-    let mut out = new_array(py, &with_tail(&batch, &[7]));
-    let _ = try_map_broadcast::<std::convert::Infallible, _>(
+) -> PyResult<G::Class> {
+    let s = elements::<G>(py, element, G::ELEMENT_ARG)?;
+    let (a, tb) = tangents::<G>(tangent)?;
+    let batch = broadcast(s.batch(), &tb)?;
+    let w = G::Class::WIDTH;
+    let mut out = new_array(py, &with_tail(&batch, &[w]));
+    let count = batch.iter().product();
+    try_map_broadcast(
         py,
-        (&t.items(py), &tb, 7),
-        (data(&a), &ab, 6),
+        (&s, s.batch(), w),
+        (data(&a), &tb, G::DOF),
         data_mut(&mut out),
         &batch,
-        7,
-        |p, v, o| {
-            put_pose(pose(p).rplus(tau6(v)), o);
-            Ok(())
-        },
-    );
-    Ok(RigidTransform::wrap(out))
+        w,
+        G::rplus,
+    )
+    .map_err(|(i, e)| value_error(e, i, count))?;
+    Ok(G::wrap(out))
 }
 
-/// `se3.rminus(a, b)`: `a ⊖ b = Log(b⁻¹ ∘ a)` `(..., 6)` (batch shapes broadcast).
-#[pyfunction]
-#[pyo3(name = "rminus")]
-fn se3_rminus<'py>(
+fn rminus<'py, G: Group>(
     py: Python<'py>,
     a: &Bound<'py, PyAny>,
     b: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let ta = transform_arg(a, "a")?.get();
-    let tb = transform_arg(b, "b")?.get();
-    let (sa, sb) = (ta.batch(py), tb.batch(py));
-    let batch = broadcast(&sa, &sb)?;
-    let mut out = new_array(py, &with_tail(&batch, &[6]));
-    let _ = try_map_broadcast::<std::convert::Infallible, _>(
+    let (sa, sb) = (elements::<G>(py, a, "a")?, elements::<G>(py, b, "b")?);
+    let batch = broadcast(sa.batch(), sb.batch())?;
+    let w = G::Class::WIDTH;
+    let mut out = new_array(py, &with_tail(&batch, &[G::DOF]));
+    let r = try_map_broadcast::<std::convert::Infallible, _>(
         py,
-        (&ta.items(py), &sa, 7),
-        (&tb.items(py), &sb, 7),
+        (&sa, sa.batch(), w),
+        (&sb, sb.batch(), w),
         data_mut(&mut out),
         &batch,
-        6,
+        G::DOF,
         |x, y, o| {
-            o.copy_from_slice(&pose(x).rminus(pose(y)));
+            G::rminus(x, y, o);
             Ok(())
         },
     );
+    if let Err((_, never)) = r {
+        match never {}
+    }
     Ok(out)
 }
 
 // ---------------------------------------------------------------------------------------
-// Registration
+// The Python functions of a group, from the table
 // ---------------------------------------------------------------------------------------
+
+/// The submodule `_posekit.$name` of group `$G`: eleven `#[pyfunction]`s, each calling the
+/// generic function of the same name; `$tan` and `$el` are the Python names of the tangent
+/// and element arguments (the stubs `so3.pyi` / `se3.pyi` document each function).
+macro_rules! lie_module {
+    ($module:ident, $G:ty, $name:literal, $tan:ident, $el:ident) => {
+        mod $module {
+            use super::{$G, Group, Jacobian};
+            use numpy::PyArrayDyn;
+            use pyo3::prelude::*;
+            type G = $G;
+            type Class = <$G as Group>::Class;
+            type Array<'py> = PyResult<Bound<'py, PyArrayDyn<f64>>>;
+
+            #[doc = concat!("`", $name, ".exp`: the group elements Exp(τ) of tangents.")]
+            #[pyfunction]
+            fn exp(py: Python<'_>, $tan: &Bound<'_, PyAny>) -> PyResult<Class> {
+                super::exp::<G>(py, $tan)
+            }
+
+            #[doc = concat!("`", $name, ".log`: the tangents Log(X) of group elements.")]
+            #[pyfunction]
+            fn log<'py>(py: Python<'py>, $el: &Bound<'py, PyAny>) -> Array<'py> {
+                super::log::<G>(py, $el)
+            }
+
+            #[doc = concat!("`", $name, ".hat`: the Lie-algebra matrices of tangents.")]
+            #[pyfunction]
+            fn hat<'py>(py: Python<'py>, $tan: &Bound<'py, PyAny>) -> Array<'py> {
+                super::hat::<G>(py, $tan)
+            }
+
+            #[doc = concat!("`", $name, ".vee`: the tangents of Lie-algebra matrices.")]
+            #[pyfunction]
+            fn vee<'py>(py: Python<'py>, matrix: &Bound<'py, PyAny>) -> Array<'py> {
+                super::vee::<G>(py, matrix)
+            }
+
+            #[doc = concat!("`", $name, ".right_jacobian`: Jr(τ).")]
+            #[pyfunction]
+            fn right_jacobian<'py>(py: Python<'py>, $tan: &Bound<'py, PyAny>) -> Array<'py> {
+                super::jacobian::<G>(py, $tan, Jacobian::Right)
+            }
+
+            #[doc = concat!("`", $name, ".left_jacobian`: Jl(τ).")]
+            #[pyfunction]
+            fn left_jacobian<'py>(py: Python<'py>, $tan: &Bound<'py, PyAny>) -> Array<'py> {
+                super::jacobian::<G>(py, $tan, Jacobian::Left)
+            }
+
+            #[doc = concat!("`", $name, ".right_jacobian_inv`: Jr⁻¹(τ) (singular at |φ| = 2πk).")]
+            #[pyfunction]
+            fn right_jacobian_inv<'py>(py: Python<'py>, $tan: &Bound<'py, PyAny>) -> Array<'py> {
+                super::jacobian::<G>(py, $tan, Jacobian::RightInv)
+            }
+
+            #[doc = concat!("`", $name, ".left_jacobian_inv`: Jl⁻¹(τ) (singular at |φ| = 2πk).")]
+            #[pyfunction]
+            fn left_jacobian_inv<'py>(py: Python<'py>, $tan: &Bound<'py, PyAny>) -> Array<'py> {
+                super::jacobian::<G>(py, $tan, Jacobian::LeftInv)
+            }
+
+            #[doc = concat!("`", $name, ".adjoint`: Ad(X).")]
+            #[pyfunction]
+            fn adjoint<'py>(py: Python<'py>, $el: &Bound<'py, PyAny>) -> Array<'py> {
+                super::adjoint::<G>(py, $el)
+            }
+
+            #[doc = concat!("`", $name, ".rplus`: X ∘ Exp(τ) (batch shapes broadcast).")]
+            #[pyfunction]
+            fn rplus(
+                py: Python<'_>,
+                $el: &Bound<'_, PyAny>,
+                $tan: &Bound<'_, PyAny>,
+            ) -> PyResult<Class> {
+                super::rplus::<G>(py, $el, $tan)
+            }
+
+            #[doc = concat!("`", $name, ".rminus`: a ⊖ b = Log(b⁻¹ ∘ a) (batch shapes broadcast).")]
+            #[pyfunction]
+            fn rminus<'py>(
+                py: Python<'py>,
+                a: &Bound<'py, PyAny>,
+                b: &Bound<'py, PyAny>,
+            ) -> Array<'py> {
+                super::rminus::<G>(py, a, b)
+            }
+
+            /// Adds the submodule to `parent`.
+            pub(super) fn register(parent: &Bound<'_, PyModule>) -> PyResult<()> {
+                let m = PyModule::new(parent.py(), $name)?;
+                m.add_function(wrap_pyfunction!(exp, &m)?)?;
+                m.add_function(wrap_pyfunction!(log, &m)?)?;
+                m.add_function(wrap_pyfunction!(hat, &m)?)?;
+                m.add_function(wrap_pyfunction!(vee, &m)?)?;
+                m.add_function(wrap_pyfunction!(right_jacobian, &m)?)?;
+                m.add_function(wrap_pyfunction!(left_jacobian, &m)?)?;
+                m.add_function(wrap_pyfunction!(right_jacobian_inv, &m)?)?;
+                m.add_function(wrap_pyfunction!(left_jacobian_inv, &m)?)?;
+                m.add_function(wrap_pyfunction!(adjoint, &m)?)?;
+                m.add_function(wrap_pyfunction!(rplus, &m)?)?;
+                m.add_function(wrap_pyfunction!(rminus, &m)?)?;
+                parent.add_submodule(&m)
+            }
+        }
+    };
+}
+
+lie_module!(so3_functions, So3, "so3", rotvec, rotation);
+lie_module!(se3_functions, Se3, "se3", tangent, transform);
 
 /// The submodules `_posekit.so3` and `_posekit.se3` (re-exported as `posekit.so3` and
 /// `posekit.se3` by the pure-Python modules of those names).
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    let py = m.py();
-    let so3m = PyModule::new(py, "so3")?;
-    so3m.add_function(wrap_pyfunction!(so3_exp, &so3m)?)?;
-    so3m.add_function(wrap_pyfunction!(so3_log, &so3m)?)?;
-    so3m.add_function(wrap_pyfunction!(so3_hat, &so3m)?)?;
-    so3m.add_function(wrap_pyfunction!(so3_vee, &so3m)?)?;
-    so3m.add_function(wrap_pyfunction!(so3_right_jacobian, &so3m)?)?;
-    so3m.add_function(wrap_pyfunction!(so3_left_jacobian, &so3m)?)?;
-    so3m.add_function(wrap_pyfunction!(so3_right_jacobian_inv, &so3m)?)?;
-    so3m.add_function(wrap_pyfunction!(so3_left_jacobian_inv, &so3m)?)?;
-    so3m.add_function(wrap_pyfunction!(so3_adjoint, &so3m)?)?;
-    so3m.add_function(wrap_pyfunction!(so3_rplus, &so3m)?)?;
-    so3m.add_function(wrap_pyfunction!(so3_rminus, &so3m)?)?;
-    m.add_submodule(&so3m)?;
-
-    let se3m = PyModule::new(py, "se3")?;
-    se3m.add_function(wrap_pyfunction!(se3_exp, &se3m)?)?;
-    se3m.add_function(wrap_pyfunction!(se3_log, &se3m)?)?;
-    se3m.add_function(wrap_pyfunction!(se3_hat, &se3m)?)?;
-    se3m.add_function(wrap_pyfunction!(se3_vee, &se3m)?)?;
-    se3m.add_function(wrap_pyfunction!(se3_right_jacobian, &se3m)?)?;
-    se3m.add_function(wrap_pyfunction!(se3_left_jacobian, &se3m)?)?;
-    se3m.add_function(wrap_pyfunction!(se3_right_jacobian_inv, &se3m)?)?;
-    se3m.add_function(wrap_pyfunction!(se3_left_jacobian_inv, &se3m)?)?;
-    se3m.add_function(wrap_pyfunction!(se3_adjoint, &se3m)?)?;
-    se3m.add_function(wrap_pyfunction!(se3_rplus, &se3m)?)?;
-    se3m.add_function(wrap_pyfunction!(se3_rminus, &se3m)?)?;
-    m.add_submodule(&se3m)?;
-    Ok(())
+    so3_functions::register(m)?;
+    se3_functions::register(m)
 }
