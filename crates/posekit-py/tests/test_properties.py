@@ -210,3 +210,28 @@ def test_object_and_string_input_raise_as_numpy():
             st.Rotation.from_quat(bad)
         with pytest.raises((TypeError, ValueError)):
             Rotation.from_quat(bad)
+
+
+def _graph():
+    from pathlib import Path
+
+    from posekit import pgo
+
+    return pgo.read_g2o(Path(__file__).resolve().parents[3] / "examples" / "parking-garage.g2o")
+
+
+GRAPH = _graph()
+
+
+@given(hs.sampled_from(LAYOUTS), hs.sampled_from(["information", "g2o", "chordal", "geodesic"]))
+def test_pose_graph_evaluate_reads_any_layout(layout, objective):
+    poses = laid_out(GRAPH.initial, layout, np.float64)
+    assert GRAPH.evaluate(poses, objective) == GRAPH.evaluate(np.ascontiguousarray(GRAPH.initial), objective)
+
+
+@given(hs.integers(0, GRAPH.num_vertices - 1), hs.integers(0, 6), BAD)
+def test_pose_graph_evaluate_refuses_nan_and_inf(row, col, bad):
+    poses = GRAPH.initial.copy()
+    poses[row, col] = bad
+    with pytest.raises(ValueError, match="non-finite"):
+        GRAPH.evaluate(poses)
