@@ -10,7 +10,7 @@
 use crate::convert::{
     broadcast_items, broadcast_shapes, check_finite, data, data_mut, f64_array, fmt_shape,
     map_infallible, map_items, new_array, shape_of, try_map_broadcast, type_error, value_error,
-    with_tail, Input,
+    with_tail, Input, Source,
 };
 use crate::lie::{transform_arg, type_name};
 use crate::rigid::pose;
@@ -469,9 +469,9 @@ impl Camera {
     }
 
     /// Runs a fallible item map and raises the first error with its index.
-    fn run<F>(
+    fn run<'a, F>(
         py: Python<'_>,
-        input: &[f64],
+        input: impl Into<Source<'a>>,
         iw: usize,
         batch: &[usize],
         ow: usize,

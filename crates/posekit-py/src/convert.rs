@@ -36,19 +36,48 @@ pub(crate) struct Input<'py> {
     /// The converted array (the caller's own if it already was C-contiguous float64).
     array: Bound<'py, PyArrayDyn<f64>>,
     shape: Vec<usize>,
-    /// The private copy, when `array` is the caller's.
-    copy: Option<Vec<f64>>,
+    /// Whether only this call references `array` (else it is the caller's).
+    exclusive: bool,
+    /// The private copy of the caller's array, made on first use of [`Input::data`].
+    copy: std::cell::OnceCell<Vec<f64>>,
 }
 
 impl<'py> Input<'py> {
-    /// The data, C order.
+    /// The data, C order (for the caller's array: a private copy, made once).
     pub(crate) fn data(&self) -> &[f64] {
-        match &self.copy {
-            Some(c) => c,
+        if self.exclusive {
             // SAFETY: `array` is C-contiguous and referenced by this call only (checked in
             // `f64_array`), so nothing else can write it while it is read.
-            None => unsafe { self.array.as_slice() }.unwrap_or(&[]),
+            return unsafe { self.array.as_slice() }.unwrap_or(&[]);
         }
+        self.copy.get_or_init(|| {
+            let mut v = vec![0.0; self.array.len()];
+            atomic_read(self.array.py(), &self.array, &mut v);
+            v
+        })
+    }
+
+    /// The data as a [`Source`] for the batch loops: the caller's array is then copied chunk
+    /// by chunk as the loop reads it (no second pass over memory).
+    pub(crate) fn source(&self) -> Source<'_> {
+        if self.exclusive || self.copy.get().is_some() {
+            Source::Slice(self.data())
+        } else {
+            Source::Shared {
+                base: self.array.data() as usize,
+                len: self.array.len(),
+                _array: std::marker::PhantomData,
+            }
+        }
+    }
+
+    /// The data as an owned vector (no second copy of the caller's array).
+    pub(crate) fn into_vec(self) -> Vec<f64> {
+        if self.exclusive {
+            return self.data().to_vec();
+        }
+        self.data();
+        self.copy.into_inner().unwrap_or_default()
     }
 
     /// The shape, as it was when the input was read.
@@ -64,6 +93,68 @@ impl<'py> Input<'py> {
     /// The array as a Python object (for numpy calls that do not read it from Rust).
     pub(crate) fn as_any(&self) -> &Bound<'py, PyAny> {
         self.array.as_any()
+    }
+}
+
+/// The input of a batch loop: a slice, or the caller's array (aligned, C-contiguous float64,
+/// kept alive by the [`Input`] it came from), read with atomic loads a chunk at a time.
+#[derive(Clone, Copy)]
+pub(crate) enum Source<'a> {
+    /// Data nothing else writes.
+    Slice(&'a [f64]),
+    /// The caller's array: its address and length.
+    Shared {
+        base: usize,
+        len: usize,
+        _array: std::marker::PhantomData<&'a [f64]>,
+    },
+}
+
+impl Source<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Source::Slice(s) => s.len(),
+            Source::Shared { len, .. } => *len,
+        }
+    }
+
+    /// Runs `f` on the elements `start..end` (a private copy for the caller's array).
+    fn with<R>(&self, start: usize, end: usize, f: impl FnOnce(&[f64]) -> R) -> R {
+        match *self {
+            Source::Slice(s) => f(&s[start..end]),
+            Source::Shared { base, len, .. } => {
+                let end = end.min(len);
+                let mut buf = vec![0.0; end.saturating_sub(start)];
+                for (k, d) in buf.iter_mut().enumerate() {
+                    // SAFETY: `base` is the aligned data of a C-contiguous float64 array of
+                    // `len` elements kept alive by the `Input` this source borrows from; an
+                    // atomic load is defined even while another thread writes the element.
+                    let bits =
+                        unsafe { &*((base as *const std::sync::atomic::AtomicU64).add(start + k)) }
+                            .load(std::sync::atomic::Ordering::Relaxed);
+                    *d = f64::from_bits(bits);
+                }
+                f(&buf)
+            }
+        }
+    }
+}
+
+impl<'a> From<&'a [f64]> for Source<'a> {
+    fn from(s: &'a [f64]) -> Self {
+        Source::Slice(s)
+    }
+}
+
+impl<'a> From<&'a Vec<f64>> for Source<'a> {
+    fn from(s: &'a Vec<f64>) -> Self {
+        Source::Slice(s)
+    }
+}
+
+impl<'a> From<&'a Input<'_>> for Source<'a> {
+    fn from(a: &'a Input<'_>) -> Self {
+        a.source()
     }
 }
 
@@ -113,14 +204,12 @@ pub(crate) fn f64_array<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Input<'py>> {
         }
     };
     let shape = array.shape().to_vec();
-    let copy = if exclusive {
-        None
-    } else {
-        let mut v = vec![0.0; array.len()];
-        atomic_read(py, &array, &mut v);
-        Some(v)
-    };
-    Ok(Input { array, shape, copy })
+    Ok(Input {
+        array,
+        shape,
+        exclusive,
+        copy: std::cell::OnceCell::new(),
+    })
 }
 
 /// Copies a C-contiguous, aligned float64 array into `out` with atomic loads (in parallel,
@@ -249,9 +338,9 @@ pub(crate) fn f64_scalar(py: Python<'_>, x: f64) -> PyResult<Bound<'_, PyAny>> {
 /// Runs `f(input item, output item)` over `n` items of widths `iw` and `ow`: sequentially
 /// with the GIL held for small batches, with the GIL released above [`DETACH_MIN`], over
 /// the rayon pool above [`PARALLEL_MIN`]. Returns the error of the first failing item.
-pub(crate) fn map_items<E, F>(
+pub(crate) fn map_items<'a, E, F>(
     py: Python<'_>,
-    input: &[f64],
+    input: impl Into<Source<'a>>,
     iw: usize,
     out: &mut [f64],
     ow: usize,
@@ -287,9 +376,10 @@ where
 /// As [`map_items`], for a batch kernel that converts whole runs of items:
 /// `f(input items, output items, index of the first)` is called on contiguous chunks (one
 /// per rayon task above [`PARALLEL_MIN`]) and returns the error of its first failing item.
-pub(crate) fn map_chunks<E, F>(
+/// The caller's arrays ([`Source::Shared`]) are copied a chunk at a time as they are read.
+pub(crate) fn map_chunks<'a, E, F>(
     py: Python<'_>,
-    input: &[f64],
+    input: impl Into<Source<'a>>,
     iw: usize,
     out: &mut [f64],
     ow: usize,
@@ -299,20 +389,31 @@ where
     E: Send,
     F: Fn(&[f64], &mut [f64], usize) -> Result<(), (usize, E)> + Sync + Send,
 {
-    let n = input.len().checked_div(iw).unwrap_or(out.len() / ow.max(1));
+    let input = input.into();
+    let len = input.len();
+    let n = len.checked_div(iw).unwrap_or(out.len() / ow.max(1));
     if n < DETACH_MIN {
-        return f(input, out, 0);
+        return input.with(0, len, |x| f(x, out, 0));
     }
     py.detach(|| {
         // Items of width 0 on one side cannot be split into chunks of the other.
-        if n < PARALLEL_MIN || iw == 0 || ow == 0 {
-            return f(input, out, 0);
+        if iw == 0 || ow == 0 {
+            return input.with(0, len, |x| f(x, out, 0));
         }
-        let errors: Vec<(usize, E)> = input
-            .par_chunks(iw * CHUNK)
-            .zip(out.par_chunks_mut(ow * CHUNK))
+        let run = |c: usize, o: &mut [f64]| {
+            let start = c * CHUNK * iw;
+            input.with(start, start + o.len() / ow * iw, |x| f(x, o, c * CHUNK))
+        };
+        if n < PARALLEL_MIN {
+            for (c, o) in out.chunks_mut(ow * CHUNK).enumerate() {
+                run(c, o)?;
+            }
+            return Ok(());
+        }
+        let errors: Vec<(usize, E)> = out
+            .par_chunks_mut(ow * CHUNK)
             .enumerate()
-            .filter_map(|(c, (x, o))| f(x, o, c * CHUNK).err())
+            .filter_map(|(c, o)| run(c, o).err())
             .collect();
         errors
             .into_iter()
@@ -322,9 +423,9 @@ where
 }
 
 /// [`map_items`] for a function that cannot fail.
-pub(crate) fn map_infallible<F>(
+pub(crate) fn map_infallible<'a, F>(
     py: Python<'_>,
-    input: &[f64],
+    input: impl Into<Source<'a>>,
     iw: usize,
     out: &mut [f64],
     ow: usize,

@@ -15,6 +15,7 @@ use crate::batch_class::Stored;
 use crate::convert::{
     broadcast_shapes, check_finite, data, data_mut, f64_array, fmt_shape, map_infallible,
     map_items, new_array, shape_of, try_map_broadcast, type_error, value_error, with_tail, Input,
+    Source,
 };
 use crate::rigid::{finite_pose, pose, put_pose, RigidTransform};
 use crate::rotation::{put_quat, quat, Rotation};
@@ -337,9 +338,9 @@ fn elements<G: Group>(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyR
 }
 
 /// Runs a fallible map from `(..., iw)` items to a new array of `batch + tail`.
-fn map_new<'py, F>(
+fn map_new<'a, 'py, F>(
     py: Python<'py>,
-    input: &[f64],
+    input: impl Into<Source<'a>>,
     iw: usize,
     batch: &[usize],
     tail: &[usize],
@@ -394,7 +395,7 @@ fn hat<'py, G: Group>(
     tangent: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let (a, batch) = tangents::<G>(tangent)?;
-    map_new(py, data(&a), G::DOF, &batch, &[G::HAT, G::HAT], |x, o| {
+    map_new(py, &a, G::DOF, &batch, &[G::HAT, G::HAT], |x, o| {
         G::hat(x, o);
         Ok(())
     })
@@ -406,7 +407,7 @@ fn vee<'py, G: Group>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let (a, batch) = read_items(matrix, &[G::HAT, G::HAT], "matrix")?;
     check_finite(data(&a), G::HAT * G::HAT, "matrix")?;
-    map_new(py, data(&a), G::HAT * G::HAT, &batch, &[G::DOF], G::vee)
+    map_new(py, &a, G::HAT * G::HAT, &batch, &[G::DOF], G::vee)
 }
 
 fn jacobian<'py, G: Group>(
@@ -415,7 +416,7 @@ fn jacobian<'py, G: Group>(
     which: Jacobian,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let (a, batch) = tangents::<G>(tangent)?;
-    map_new(py, data(&a), G::DOF, &batch, &[G::DOF, G::DOF], |x, o| {
+    map_new(py, &a, G::DOF, &batch, &[G::DOF, G::DOF], |x, o| {
         G::jacobian(which, x, o);
         if which.singular() {
             check_singular(G::phi(x), o)

@@ -7,7 +7,7 @@ use crate::batch_class::{batch_class_methods, copy_items, Stored};
 use crate::convert::{
     broadcast_shapes, check_finite, data, data_mut, f64_array, fmt_shape, gather, map_broadcast,
     map_infallible, map_items, new_array, num_or_shape, shape_of, shareable, type_error,
-    value_error, with_tail, Groups, Input,
+    value_error, with_tail, Groups, Input, Source,
 };
 use crate::rotation::{compose, put_quat, quat, Rotation};
 use crate::storage::{Snapshot, Storage};
@@ -135,10 +135,10 @@ impl RigidTransform {
 
     /// A transform of batch shape `batch` with every item computed by `f(input item,
     /// output item)` from `input` (items of width `iw`).
-    pub(crate) fn build<F>(
+    pub(crate) fn build<'a, F>(
         py: Python<'_>,
         batch: &[usize],
-        input: &[f64],
+        input: impl Into<Source<'a>>,
         iw: usize,
         f: F,
     ) -> PyResult<Self>
@@ -316,7 +316,7 @@ impl RigidTransform {
                 fmt_shape(s)
             )
         })?;
-        Self::build(py, &batch, data(&a), 3, |x, o| {
+        Self::build(py, &batch, &a, 3, |x, o| {
             if !x.iter().all(|v| v.is_finite()) {
                 return Err(Error::NonFinite {
                     what: "translation",
@@ -382,7 +382,7 @@ impl RigidTransform {
                 fmt_shape(s)
             )
         })?;
-        Self::build(py, &batch, data(&a), 6, |x, o| {
+        Self::build(py, &batch, &a, 6, |x, o| {
             if !x.iter().all(|v| v.is_finite()) {
                 return Err(Error::NonFinite {
                     what: "exponential coordinates",
@@ -411,7 +411,7 @@ impl RigidTransform {
                 fmt_shape(s)
             )
         })?;
-        Self::build(py, &batch, data(&a), 8, move |x, o| {
+        Self::build(py, &batch, &a, 8, move |x, o| {
             if !x.iter().all(|v| v.is_finite()) {
                 return Err(Error::NonFinite { what: "dual quaternion" });
             }
@@ -434,7 +434,7 @@ impl RigidTransform {
         shape: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let batch = num_or_shape(num, shape, "and")?.unwrap_or_default();
-        Self::build(py, &batch, &[], 0, |_, o| {
+        Self::build(py, &batch, &[][..], 0, |_, o| {
             put_pose(Pose3::IDENTITY, o);
             Ok(())
         })
@@ -681,7 +681,6 @@ impl RigidTransform {
                 fmt_shape(s)
             )
         })?;
-        check_finite(data(&v), 3, "vectors")?;
         let single = self.is_single(py);
         let single_vector = vb.is_empty();
         let tb = if single { vec![1] } else { self.batch(py) };
@@ -721,10 +720,18 @@ impl RigidTransform {
         let items = &self.items(py);
         if items.len() == 7 {
             let m = transform(items);
-            map_infallible(py, data(&v), 3, data_mut(&mut out), 3, |p, o| {
-                apply(m, p, o)
-            });
+            // the vectors are read (and checked) chunk by chunk
+            let count = v.shape().iter().product::<usize>() / 3;
+            map_items(py, &v, 3, data_mut(&mut out), 3, |p, o| {
+                if !p.iter().all(|x| x.is_finite()) {
+                    return Err(Error::NonFinite { what: "vectors" });
+                }
+                apply(m, p, o);
+                Ok(())
+            })
+            .map_err(|(i, e)| value_error(e, i, count))?;
         } else {
+            check_finite(data(&v), 3, "vectors")?;
             map_broadcast(
                 py,
                 items,
@@ -772,7 +779,7 @@ impl RigidTransform {
     #[staticmethod]
     fn _from_raw(py: Python<'_>, raw: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (a, batch) = Self::input(raw, 7, |s| format!("bad storage shape {}", fmt_shape(s)))?;
-        Self::build(py, &batch, data(&a), 7, |x, o| {
+        Self::build(py, &batch, &a, 7, |x, o| {
             o.copy_from_slice(x);
             Ok(())
         })

@@ -5,6 +5,7 @@ use crate::convert::{
     broadcast_shapes, check_finite, data, data_mut, f64_array, f64_scalar, fmt_shape, gather,
     map_broadcast, map_chunks, map_infallible, map_items, new_array, num_or_shape, plain_error,
     shape_of, shareable, try_map_broadcast, type_error, value_error, with_tail, Groups, Input,
+    Source,
 };
 use crate::davenport;
 use crate::storage::{Snapshot, Storage};
@@ -281,10 +282,10 @@ impl Rotation {
 
     /// A rotation of batch shape `batch` with every quaternion computed by `f(input item,
     /// output quaternion)` from `input` (items of width `iw`).
-    pub(crate) fn build<F>(
+    pub(crate) fn build<'a, F>(
         py: Python<'_>,
         batch: &[usize],
-        input: &[f64],
+        input: impl Into<Source<'a>>,
         iw: usize,
         f: F,
     ) -> PyResult<Self>
@@ -393,7 +394,7 @@ impl Rotation {
     }
 
     fn identity_quats(py: Python<'_>, batch: &[usize]) -> Self {
-        Self::build(py, batch, &[], 0, |_, o| {
+        Self::build(py, batch, &[][..], 0, |_, o| {
             put_quat(Quat::IDENTITY, o);
             Ok(())
         })
@@ -452,7 +453,7 @@ impl Rotation {
                 [x[0], x[1], x[2], x[3]]
             }
         };
-        Self::build(py, &batch, data(&a), 4, move |x, o| {
+        Self::build(py, &batch, &a, 4, move |x, o| {
             let q = read(x);
             if normalize {
                 put_quat(Quat::from_array(q)?, o);
@@ -494,7 +495,7 @@ impl Rotation {
         let mut out = new_array(py, &with_tail(batch, &[4]));
         let count = batch.iter().product();
         let kernel = Kernel::detect();
-        map_chunks(py, data(&a), 9, data_mut(&mut out), 4, |x, o, base| {
+        map_chunks(py, &a, 9, data_mut(&mut out), 4, |x, o, base| {
             batch::matrix_to_quat(kernel, !assume_valid, f64::INFINITY, x, o)
                 .map_err(|(i, e)| (base + i, e))
         })
@@ -513,7 +514,7 @@ impl Rotation {
             )
         })?;
         let unit = if degrees { DEG } else { 1.0 };
-        Self::build(py, &batch, data(&a), 3, move |x, o| {
+        Self::build(py, &batch, &a, 3, move |x, o| {
             put_quat(Quat::from_rotvec(vec3(x) * unit)?, o);
             Ok(())
         })
@@ -528,7 +529,7 @@ impl Rotation {
                 fmt_shape(s)
             )
         })?;
-        Self::build(py, &batch, data(&a), 3, |x, o| {
+        Self::build(py, &batch, &a, 3, |x, o| {
             put_quat(Quat::from_mrp(vec3(x))?, o);
             Ok(())
         })
@@ -563,13 +564,13 @@ impl Rotation {
             let mut out = new_array(py, &with_tail(batch, &[4]));
             let count = batch.iter().product();
             let kernel = Kernel::detect();
-            map_chunks(py, data(&a), 3, data_mut(&mut out), 4, |x, o, base| {
+            map_chunks(py, &a, 3, data_mut(&mut out), 4, |x, o, base| {
                 batch::euler_to_quat(kernel, s, unit, x, o).map_err(|(i, e)| (base + i, e))
             })
             .map_err(|(i, e)| value_error(e, i, count))?;
             return Ok(Self::wrap(out));
         }
-        Self::build(py, batch, data(&a), k, move |x, o| {
+        Self::build(py, batch, &a, k, move |x, o| {
             let mut e = [0.0; 3];
             for (e, x) in e.iter_mut().zip(x) {
                 *e = x * unit;
@@ -609,7 +610,7 @@ impl Rotation {
             )));
         }
         let unit = if degrees { DEG } else { 1.0 };
-        Self::build(py, &shape[..shape.len() - 1], data(&a), k, move |x, o| {
+        Self::build(py, &shape[..shape.len() - 1], &a, k, move |x, o| {
             put_quat(davenport::to_quat(&axes, extrinsic, x, unit)?, o);
             Ok(())
         })
@@ -826,7 +827,6 @@ impl Rotation {
         let (v, vb) = Self::input(vectors, 3, |s| {
             format!("Expected input of shape (..., 3), got {}.", fmt_shape(s))
         })?;
-        check_finite(data(&v), 3, "vectors")?;
         let single_vector = vb.is_empty();
         let single = self.is_single(py);
         let rb = if single { vec![1] } else { self.batch(py) };
@@ -861,10 +861,18 @@ impl Rotation {
         if q.len() == 4 {
             // One rotation for all vectors: its matrix once.
             let m = matrix(q);
-            map_infallible(py, data(&v), 3, data_mut(&mut out), 3, |p, o| {
-                apply(m, p, o)
-            });
+            // the vectors are read (and checked) chunk by chunk
+            let count = v.shape().iter().product::<usize>() / 3;
+            map_items(py, &v, 3, data_mut(&mut out), 3, |p, o| {
+                if !p.iter().all(|x| x.is_finite()) {
+                    return Err(Error::NonFinite { what: "vectors" });
+                }
+                apply(m, p, o);
+                Ok(())
+            })
+            .map_err(|(i, e)| value_error(e, i, count))?;
         } else {
+            check_finite(data(&v), 3, "vectors")?;
             map_broadcast(
                 py,
                 q,

@@ -19,7 +19,7 @@ pub(crate) fn read_times(obj: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, bool)> {
             "`times` must be at most 1-dimensional.",
         ));
     }
-    Ok((data(&a).to_vec(), shape.is_empty()))
+    Ok((a.into_vec(), shape.is_empty()))
 }
 
 /// The key rotations of an interpolator: a stack of at least 2, one batch axis.

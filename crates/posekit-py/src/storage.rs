@@ -205,3 +205,9 @@ impl std::ops::Deref for Items {
         self.data()
     }
 }
+
+impl<'a> From<&'a Snapshot> for crate::convert::Source<'a> {
+    fn from(s: &'a Snapshot) -> Self {
+        crate::convert::Source::Slice(s.data())
+    }
+}
