@@ -124,7 +124,16 @@ impl Source<'_> {
             Source::Slice(s) => f(&s[start..end]),
             Source::Shared { base, len, .. } => {
                 let end = end.min(len);
-                let mut buf = vec![0.0; end.saturating_sub(start)];
+                let n = end.saturating_sub(start);
+                // small inputs (single items) on the stack
+                let mut small = [0.0; 64];
+                let mut large = Vec::new();
+                let buf: &mut [f64] = if n <= small.len() {
+                    &mut small[..n]
+                } else {
+                    large.resize(n, 0.0);
+                    &mut large
+                };
                 for (k, d) in buf.iter_mut().enumerate() {
                     // SAFETY: `base` is the aligned data of a C-contiguous float64 array of
                     // `len` elements kept alive by the `Input` this source borrows from; an
@@ -134,7 +143,7 @@ impl Source<'_> {
                             .load(std::sync::atomic::Ordering::Relaxed);
                     *d = f64::from_bits(bits);
                 }
-                f(&buf)
+                f(buf)
             }
         }
     }

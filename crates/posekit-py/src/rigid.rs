@@ -681,9 +681,10 @@ impl RigidTransform {
                 fmt_shape(s)
             )
         })?;
-        let single = self.is_single(py);
+        let items = self.items(py);
+        let single = items.is_single();
         let single_vector = vb.is_empty();
-        let tb = if single { vec![1] } else { self.batch(py) };
+        let tb = items.batch_or_one();
         let vb1 = if single_vector { vec![1] } else { vb };
         let Some(out_b) = broadcast_shapes(&tb, &vb1) else {
             return Err(PyValueError::new_err(format!(
@@ -717,7 +718,7 @@ impl RigidTransform {
             };
             o.copy_from_slice(&[y.x, y.y, y.z]);
         };
-        let items = &self.items(py);
+        let items = &items;
         if items.len() == 7 {
             let m = transform(items);
             // the vectors are read (and checked) chunk by chunk

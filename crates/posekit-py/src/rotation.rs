@@ -314,11 +314,10 @@ impl Rotation {
     where
         F: Fn(Quat, &mut [f64]) + Sync + Send,
     {
-        let mut out = new_array(py, &with_tail(&self.batch(py), tail));
+        let q = self.quats(py);
+        let mut out = new_array(py, &with_tail(q.batch(), tail));
         let w = tail.iter().product();
-        map_infallible(py, &self.quats(py), 4, data_mut(&mut out), w, |x, o| {
-            f(quat(x), o)
-        });
+        map_infallible(py, &q, 4, data_mut(&mut out), w, |x, o| f(quat(x), o));
         out
     }
 
@@ -333,10 +332,11 @@ impl Rotation {
     where
         F: Fn(&[f64], &mut [f64]) + Sync + Send,
     {
-        let mut out = new_array(py, &with_tail(&self.batch(py), tail));
+        let q = self.quats(py);
+        let mut out = new_array(py, &with_tail(q.batch(), tail));
         let w = tail.iter().product();
         let r: Result<(), (usize, std::convert::Infallible)> =
-            map_chunks(py, &self.quats(py), 4, data_mut(&mut out), w, |x, o, _| {
+            map_chunks(py, &q, 4, data_mut(&mut out), w, |x, o, _| {
                 f(x, o);
                 Ok(())
             });
@@ -828,8 +828,9 @@ impl Rotation {
             format!("Expected input of shape (..., 3), got {}.", fmt_shape(s))
         })?;
         let single_vector = vb.is_empty();
-        let single = self.is_single(py);
-        let rb = if single { vec![1] } else { self.batch(py) };
+        let q = self.quats(py);
+        let single = q.is_single();
+        let rb = q.batch_or_one();
         let vb1 = if single_vector { vec![1] } else { vb.clone() };
         let Some(out_b) = broadcast_shapes(&rb, &vb1) else {
             let (r, w) = (fmt_shape(&rb), fmt_shape(&vb1));
@@ -857,7 +858,7 @@ impl Rotation {
             }
         };
         let apply = |m: Rot3, p: &[f64], o: &mut [f64]| put_vec3(m.rotate(vec3(p)), o);
-        let q = &self.quats(py);
+        let q = &q;
         if q.len() == 4 {
             // One rotation for all vectors: its matrix once.
             let m = matrix(q);
@@ -895,24 +896,23 @@ impl Rotation {
         let Ok(other) = other.cast::<Rotation>() else {
             return Ok(py.NotImplemented());
         };
-        let other = other.get();
-        let (a, b) = (self.batch(py), other.batch(py));
-        let Some(out_b) = broadcast_shapes(&a, &b) else {
-            let one = |s: Vec<usize>| if s.is_empty() { vec![1] } else { s };
+        let (sa, sb) = (self.quats(py), other.get().quats(py));
+        let (a, b) = (sa.batch(), sb.batch());
+        let Some(out_b) = broadcast_shapes(a, b) else {
             return Err(PyValueError::new_err(format!(
                 "Cannot broadcast {} rotations in first to {} rotations in second object.",
-                fmt_shape(&one(a)),
-                fmt_shape(&one(b))
+                fmt_shape(&sa.batch_or_one()),
+                fmt_shape(&sb.batch_or_one())
             )));
         };
         let mut out = new_array(py, &with_tail(&out_b, &[4]));
         map_broadcast(
             py,
-            &self.quats(py),
-            &a,
+            &sa,
+            a,
             4,
-            &other.quats(py),
-            &b,
+            &sb,
+            b,
             4,
             data_mut(&mut out),
             &out_b,
@@ -967,8 +967,9 @@ impl Rotation {
 
     /// The rotation angles in [0, π] (a numpy float64 for a single rotation).
     fn magnitude<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        if self.is_single(py) {
-            return f64_scalar(py, quat(&self.quats(py)).angle());
+        let q = self.quats(py);
+        if q.is_single() {
+            return f64_scalar(py, quat(&q).angle());
         }
         let kernel = Kernel::detect();
         Ok(self
