@@ -6,8 +6,8 @@
 use crate::batch_class::{batch_class_methods, copy_items, Stored};
 use crate::convert::{
     broadcast_shapes, check_finite, data, data_mut, f64_array, fmt_shape, gather, map_broadcast,
-    map_infallible, map_items, new_array, num_or_shape, shape_of, shareable, type_error,
-    value_error, with_tail, Groups, Input, Source,
+    map_chunks, map_infallible, map_items, new_array, num_or_shape, shape_of, shareable,
+    type_error, value_error, with_tail, Groups, Input, Source,
 };
 use crate::rotation::{compose, put_quat, quat, Rotation};
 use crate::storage::{Snapshot, Storage};
@@ -728,6 +728,20 @@ impl RigidTransform {
                     return Err(Error::NonFinite { what: "vectors" });
                 }
                 apply(m, p, o);
+                Ok(())
+            })
+            .map_err(|(i, e)| value_error(e, i, count))?;
+        } else if tb == vb1 {
+            // one rotation per vector: the vectors read (and checked) chunk by chunk
+            let count = tb.iter().product::<usize>();
+            map_chunks(py, &v, 3, data_mut(&mut out), 3, |x, o, base| {
+                for (i, (p, o)) in x.chunks_exact(3).zip(o.chunks_exact_mut(3)).enumerate() {
+                    if !p.iter().all(|c| c.is_finite()) {
+                        return Err((base + i, Error::NonFinite { what: "vectors" }));
+                    }
+                    let k = 7 * (base + i);
+                    apply(transform(&items[k..k + 7]), p, o);
+                }
                 Ok(())
             })
             .map_err(|(i, e)| value_error(e, i, count))?;

@@ -872,6 +872,20 @@ impl Rotation {
                 Ok(())
             })
             .map_err(|(i, e)| value_error(e, i, count))?;
+        } else if rb == vb1 {
+            // one rotation per vector: the vectors read (and checked) chunk by chunk
+            let count = rb.iter().product::<usize>();
+            map_chunks(py, &v, 3, data_mut(&mut out), 3, |x, o, base| {
+                for (i, (p, o)) in x.chunks_exact(3).zip(o.chunks_exact_mut(3)).enumerate() {
+                    if !p.iter().all(|c| c.is_finite()) {
+                        return Err((base + i, Error::NonFinite { what: "vectors" }));
+                    }
+                    let k = 4 * (base + i);
+                    apply(matrix(&q[k..k + 4]), p, o);
+                }
+                Ok(())
+            })
+            .map_err(|(i, e)| value_error(e, i, count))?;
         } else {
             check_finite(data(&v), 3, "vectors")?;
             map_broadcast(
