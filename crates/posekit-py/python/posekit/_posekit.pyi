@@ -131,11 +131,17 @@ class Rotation:
         """Uniform random rotations, the same numpy draws as SciPy for the same seed."""
     @overload
     @staticmethod
-    def align_vectors(a: _ArrayLike, b: _ArrayLike, weights: _ArrayLike | None = None) -> tuple[Rotation, np.float64]: ...
+    def align_vectors(
+        a: _ArrayLike, b: _ArrayLike, weights: _ArrayLike | None = None, *, strict: bool = False
+    ) -> tuple[Rotation, np.float64]:
+        """SciPy's ``align_vectors``; where the optimum is not unique (all vectors parallel),
+        SciPy's ``UserWarning`` and one optimal rotation, or with ``strict=True`` a
+        ``ValueError``."""
     @overload
     @staticmethod
     def align_vectors(
-        a: _ArrayLike, b: _ArrayLike, weights: _ArrayLike | None, return_sensitivity: bool
+        a: _ArrayLike, b: _ArrayLike, weights: _ArrayLike | None, return_sensitivity: bool,
+        *, strict: bool = False,
     ) -> tuple[Rotation, np.float64] | tuple[Rotation, np.float64, _Array]: ...
     @property
     def single(self) -> bool: ...
