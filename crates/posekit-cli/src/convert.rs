@@ -5,11 +5,12 @@
 //! [`Representation::encode`]), so it is exact to a few ulp whatever the pair.
 
 use crate::out::{self, write_failure, JSON_VERSION};
-use crate::table::{self, Delimiter, LineReader, ReadError};
 use crate::traj::{self, PoseFormat, ReadSettings, WriteSettings};
 use crate::Failure;
 use clap::{Args, ValueEnum};
 use posekit::{Error, Representation, DEFAULT_ORTHONORMAL_TOLERANCE};
+use posekit_traj::format::rotation_column_names as column_names;
+use posekit_traj::text::{self as table, Delimiter, LineReader, ReadError};
 use serde_json::json;
 use std::fmt;
 use std::fs::File;
@@ -316,7 +317,7 @@ fn run_poses(args: &ConvertArgs, from: PoseFormat, to: PoseFormat) -> Result<(),
     let summary = match &args.output {
         None => {
             let mut out = BufWriter::new(io::stdout().lock());
-            let summary = traj::write(
+            let summary = posekit_traj::format::write(
                 &trajectory,
                 to,
                 &write_settings,
@@ -328,7 +329,13 @@ fn run_poses(args: &ConvertArgs, from: PoseFormat, to: PoseFormat) -> Result<(),
             summary
         }
         Some(path) => out::write_atomically(path, |out, output_name| {
-            traj::write(&trajectory, to, &write_settings, out, output_name)
+            Ok(posekit_traj::format::write(
+                &trajectory,
+                to,
+                &write_settings,
+                out,
+                output_name,
+            )?)
         })?,
     };
     for w in &summary.warnings {
@@ -421,37 +428,6 @@ fn convert(
         table::write_fields(out, &column_names(to), delimiter).map_err(write_error)?;
     }
     Ok(summary)
-}
-
-/// The header of a representation's columns.
-pub fn column_names(repr: Representation) -> Vec<String> {
-    let fixed: &[&str] = match repr {
-        Representation::Quat => &["qx", "qy", "qz", "qw"],
-        Representation::QuatWxyz => &["qw", "qx", "qy", "qz"],
-        Representation::Matrix => &[
-            "r00", "r01", "r02", "r10", "r11", "r12", "r20", "r21", "r22",
-        ],
-        Representation::RotVec => &["rx", "ry", "rz"],
-        Representation::AxisAngle => &["ux", "uy", "uz", "angle"],
-        Representation::Mrp => &["p1", "p2", "p3"],
-        Representation::SixD => &["c0x", "c0y", "c0z", "c1x", "c1y", "c1z"],
-        Representation::Euler(seq) => {
-            // The axis letters as in the sequence (the case tells intrinsic from
-            // extrinsic); proper sequences repeat an axis, so number its two columns.
-            let letters: Vec<char> = seq.to_string().chars().collect();
-            let repeated = letters.first() == letters.last();
-            return letters
-                .iter()
-                .enumerate()
-                .map(|(i, c)| match (repeated, i) {
-                    (true, 0) => format!("{c}1"),
-                    (true, 2) => format!("{c}2"),
-                    _ => c.to_string(),
-                })
-                .collect();
-        }
-    };
-    fixed.iter().map(|s| (*s).to_owned()).collect()
 }
 
 /// posekit's message for `e`, with a hint where the command line offers a way out.
