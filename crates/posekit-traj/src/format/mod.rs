@@ -8,12 +8,14 @@
 //! | `g2o` | `VERTEX_SE3:QUAT id tx ty tz qx qy qz qw` (or `VERTEX_SE2 id x y θ`); other lines are skipped |
 //! | `pose:REPR` | `tx ty tz` then the values of REPR (e.g. `pose:euler:ZYX`) |
 //! | `stamped-pose:REPR` | `timestamp tx ty tz` then the values of REPR |
+//! | `euroc` | `timestamp [ns], p_x, p_y, p_z, q_w, q_x, q_y, q_z, …` (EuRoC MAV CSV) |
 //!
 //! Every rotation is kept twice: as posekit's unit quaternion (for the mathematics) and as
 //! the values read with their representation, so that a conversion goes straight from the
 //! values read to the values written through posekit's double-precision-pair hub
 //! ([`Representation::convert`]), rounding once.
 
+mod euroc;
 mod g2o;
 mod tables;
 mod write;
@@ -42,6 +44,8 @@ pub enum PoseFormat {
     Pose(Representation),
     /// `timestamp tx ty tz` and a rotation.
     StampedPose(Representation),
+    /// EuRoC MAV CSV: nanosecond stamps, position, scalar-first quaternion, anything after.
+    Euroc,
 }
 
 impl PoseFormat {
@@ -53,7 +57,7 @@ impl PoseFormat {
     /// ```
     #[must_use]
     pub const fn has_timestamps(self) -> bool {
-        matches!(self, Self::Tum | Self::StampedPose(_))
+        matches!(self, Self::Tum | Self::StampedPose(_) | Self::Euroc)
     }
 
     /// The number of values on a data line (not for g2o).
@@ -62,6 +66,7 @@ impl PoseFormat {
             Self::Tum => 8,
             Self::Kitti => 12,
             Self::G2o => 0,
+            Self::Euroc => euroc::EUROC_COLUMNS,
             Self::Pose(r) => 3 + r.value_count(),
             Self::StampedPose(r) => 4 + r.value_count(),
         }
@@ -71,7 +76,7 @@ impl PoseFormat {
     #[must_use]
     pub const fn rotation(self) -> Representation {
         match self {
-            Self::Tum | Self::G2o => Representation::Quat,
+            Self::Tum | Self::G2o | Self::Euroc => Representation::Quat,
             Self::Kitti => Representation::Matrix,
             Self::Pose(r) | Self::StampedPose(r) => r,
         }
@@ -102,6 +107,16 @@ impl PoseFormat {
                 "qy",
                 "qz",
                 "qw",
+            ]),
+            Self::Euroc => own(&[
+                "#timestamp [ns]",
+                "p_RS_R_x [m]",
+                "p_RS_R_y [m]",
+                "p_RS_R_z [m]",
+                "q_RS_w []",
+                "q_RS_x []",
+                "q_RS_y []",
+                "q_RS_z []",
             ]),
             Self::Pose(r) => {
                 let mut names = own(&["tx", "ty", "tz"]);
@@ -162,6 +177,7 @@ impl fmt::Display for PoseFormat {
             Self::Tum => f.write_str("tum"),
             Self::Kitti => f.write_str("kitti"),
             Self::G2o => f.write_str("g2o"),
+            Self::Euroc => f.write_str("euroc"),
             Self::Pose(r) => write!(f, "pose:{r}"),
             Self::StampedPose(r) => write!(f, "stamped-pose:{r}"),
         }
@@ -179,6 +195,7 @@ impl FromStr for PoseFormat {
             "tum" => Ok(Self::Tum),
             "kitti" => Ok(Self::Kitti),
             "g2o" => Ok(Self::G2o),
+            "euroc" => Ok(Self::Euroc),
             _ => {
                 if let Some(r) = s.strip_prefix("pose:") {
                     Ok(Self::Pose(repr(r)?))
@@ -186,8 +203,8 @@ impl FromStr for PoseFormat {
                     Ok(Self::StampedPose(repr(r)?))
                 } else {
                     Err(format!(
-                        "unknown pose format '{s}' (expected tum, kitti, g2o, pose:REPR or \
-                         stamped-pose:REPR)"
+                        "unknown pose format '{s}' (expected tum, kitti, euroc, g2o, pose:REPR \
+                         or stamped-pose:REPR)"
                     ))
                 }
             }
@@ -270,7 +287,8 @@ pub fn read_path(path: &Path, format: FormatChoice, settings: &ReadSettings) -> 
 
 /// Tells a pose file's format: `.g2o` → g2o, `.tum` → tum, `.kitti` → kitti; otherwise from
 /// the first data line: a g2o tag (a word starting with a letter) → g2o, 8 numbers → tum,
-/// 12 numbers → kitti.
+/// 12 numbers → kitti, comma-separated with a nanosecond stamp (an integer of 16 digits or
+/// more) and at least 8 values → euroc.
 ///
 /// # Errors
 /// [`Error::File`] without data lines, [`Error::Parse`] when the first data line fits none
@@ -304,6 +322,9 @@ pub fn detect(name: &str, path: &Path, bytes: &[u8]) -> Result<PoseFormat> {
     if first_word.parse::<f64>().is_err() {
         return Ok(PoseFormat::G2o);
     }
+    if euroc::looks_like_euroc(text) {
+        return Ok(PoseFormat::Euroc);
+    }
     let delimiter = Delimiter::detect(text);
     let mut values = Vec::new();
     text::parse_values(text, delimiter, &mut values)
@@ -316,8 +337,8 @@ pub fn detect(name: &str, path: &Path, bytes: &[u8]) -> Result<PoseFormat> {
             line,
             format!(
                 "cannot tell the format from a line of {n} values (TUM has 8, KITTI 12, g2o \
-                 lines start with a tag); give --format (tum, kitti, g2o, pose:REPR or \
-                 stamped-pose:REPR)"
+                 lines start with a tag); give --format (tum, kitti, euroc, g2o, pose:REPR \
+                 or stamped-pose:REPR)"
             ),
         )),
     }
@@ -342,8 +363,10 @@ pub fn read_bytes(
     format: PoseFormat,
     settings: &ReadSettings,
 ) -> Result<Trajectory> {
-    if format == PoseFormat::G2o {
-        return g2o::read_g2o(name, bytes);
+    match format {
+        PoseFormat::G2o => return g2o::read_g2o(name, bytes),
+        PoseFormat::Euroc => return euroc::read_euroc(name, bytes),
+        _ => {}
     }
     tables::read_table(name, bytes, format, settings)
 }

@@ -149,3 +149,54 @@ fn pose_tables_round_trip() {
         "# r00 r01 r02 tx r10 r11 r12 ty r20 r21 r22 tz\n1 0 0 1 0 1 0 2 0 0 1 3\n"
     );
 }
+
+#[test]
+fn euroc_files_parse_and_are_detected() {
+    let text = "#timestamp [ns], p_x, p_y, p_z, q_w, q_x, q_y, q_z, v_x\n\
+                1403715524907143168,0.5,2.0,0.97,0.5,0.5,0.5,0.5,9\n\
+                1403715524912143104,0.6,2.0,0.97,1,0,0,0,9\n";
+    let t = read(text, PoseFormat::Euroc).unwrap();
+    assert_eq!(t.len(), 2);
+    // evo's stamps: the nanoseconds read as a double, divided by 1e9.
+    assert_eq!(t.entries[0].stamp, Some(1403715524907143168.0 / 1e9));
+    // Scalar first: (w, x, y, z) = (0.5, 0.5, 0.5, 0.5) is 120° about (1, 1, 1).
+    let q = t.entries[0].pose.rotation();
+    assert_eq!(q.to_array(), [0.5, 0.5, 0.5, 0.5]);
+    assert_eq!(t.entries[1].line, 3);
+    let d = |text: &str| detect("data.csv", Path::new("data.csv"), text.as_bytes());
+    assert_eq!(d(text).unwrap(), PoseFormat::Euroc);
+    // A comma table with a seconds stamp is not EuRoC.
+    assert!(d("1.5,0,0,0,1,0,0,0\n").is_err());
+    let e = input_error(read("1403715524907143168,0.5,2.0\n", PoseFormat::Euroc));
+    assert!(
+        e.starts_with("f.txt:1: expected at least 8 values for euroc"),
+        "{e}"
+    );
+    let e = input_error(read(
+        "1403715524907143168,0,0,0,0,0,0,0\n",
+        PoseFormat::Euroc,
+    ));
+    assert!(e.starts_with("f.txt:1: the rotation (quat:wxyz):"), "{e}");
+}
+
+#[test]
+fn euroc_round_trips_through_tum() {
+    let t = read(
+        "1403715524907143168,0.5,2,0.97,0.5,0.5,0.5,0.5\n",
+        PoseFormat::Euroc,
+    )
+    .unwrap();
+    let mut out = Vec::new();
+    write(
+        &t,
+        PoseFormat::Euroc,
+        &WriteSettings::default(),
+        &mut out,
+        "o",
+    )
+    .unwrap();
+    let back = read(std::str::from_utf8(&out).unwrap(), PoseFormat::Euroc).unwrap();
+    assert_eq!(back.entries[0].pose, t.entries[0].pose);
+    // 1403715524.907143168 s has an ulp of 2.4e-7 s: the nanoseconds come back to it.
+    assert!((back.entries[0].stamp.unwrap() - t.entries[0].stamp.unwrap()).abs() < 3e-7);
+}

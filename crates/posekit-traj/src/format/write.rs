@@ -95,6 +95,7 @@ pub fn write(
     }
     let delimiter = match format {
         PoseFormat::Pose(_) | PoseFormat::StampedPose(_) => settings.delimiter,
+        PoseFormat::Euroc => Delimiter::Comma,
         _ => Delimiter::Space,
     };
     if settings.header {
@@ -102,6 +103,9 @@ pub fn write(
         match format {
             PoseFormat::Pose(_) | PoseFormat::StampedPose(_) => {
                 text::write_fields(out, &names, delimiter).map_err(write_error)?;
+            }
+            PoseFormat::Euroc => {
+                text::write_fields(out, &names, Delimiter::Comma).map_err(write_error)?;
             }
             _ => {
                 let line = format!("# {}", names.join(" "));
@@ -148,6 +152,20 @@ pub fn write(
             PoseFormat::Pose(_) => {
                 fields.extend([t.x, t.y, t.z]);
                 fields.extend_from_slice(r);
+            }
+            PoseFormat::Euroc => {
+                // Nanoseconds as an integer; the quaternion scalar first (the target
+                // representation is xyzw).
+                scratch.clear();
+                scratch.push_str(&format!("{:.0}", (stamp * 1e9).round()));
+                for v in [t.x, t.y, t.z, r[3], r[0], r[1], r[2]] {
+                    scratch.push(',');
+                    text::format_number(v, settings.precision, &mut scratch);
+                }
+                scratch.push('\n');
+                out.write_all(scratch.as_bytes()).map_err(write_error)?;
+                summary.poses += 1;
+                continue;
             }
             PoseFormat::G2o => {
                 let id = e.id.unwrap_or(index as u64);
