@@ -42,6 +42,14 @@ Pose formats and their values, one pose per line:
   pose:REPR           tx ty tz, then the values of REPR (pose:quat, pose:euler:ZYX, ...)
   stamped-pose:REPR   timestamp tx ty tz, then the values of REPR (stamped-pose:quat with
                       --delimiter space is TUM)
+  euroc               timestamp [ns], p_x, p_y, p_z, q_w, q_x, q_y, q_z, ... (EuRoC MAV CSV;
+                      further columns are ignored on input)
+  bag                 a topic of a ROS bag: input BAG:TOPIC (a .bag, .db3, .mcap file or a
+                      ROS 2 bag directory; PoseStamped, PoseWithCovarianceStamped,
+                      TransformStamped, Odometry, or /tf:PARENT.CHILD for TFMessage);
+                      output -o BAG[:TOPIC] (default /pose) as geometry_msgs/PoseStamped:
+                      a ROS 1 bag (.bag), an MCAP file (.mcap) or a ROS 2 bag directory
+                      (--bag-storage sqlite3 or mcap), with --frame-id
 A format without timestamps converted to one with them gets the pose index (g2o: the
 vertex id) as its timestamp; g2o output numbers the vertices 0, 1, ... unless the input
 was g2o (its ids are kept). Each of these prints a warning. --header writes the column
@@ -122,6 +130,14 @@ pub struct ConvertArgs {
     /// Print a JSON summary of the run on standard output (needs -o).
     #[arg(long, requires = "output")]
     json: bool,
+
+    /// --to bag with a ROS 2 bag directory as -o: its storage (sqlite3 or mcap).
+    #[arg(long, value_enum, value_name = "STORAGE", default_value_t = BagStorageArg::Sqlite3)]
+    bag_storage: BagStorageArg,
+
+    /// --to bag: the frame_id of the messages' headers.
+    #[arg(long, value_name = "FRAME", default_value = "world")]
+    frame_id: String,
 }
 
 /// What `--from` and `--to` name: a rotation representation or a pose format.
@@ -136,7 +152,7 @@ pub enum Format {
 impl FromStr for Format {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        if matches!(s, "tum" | "kitti" | "g2o")
+        if matches!(s, "tum" | "kitti" | "g2o" | "euroc" | "bag")
             || s.starts_with("pose:")
             || s.starts_with("stamped-pose:")
         {
@@ -288,19 +304,25 @@ fn run_poses(args: &ConvertArgs, from: PoseFormat, to: PoseFormat) -> Result<(),
         delimiter: args.delimiter.fixed(),
         skip_header: args.header,
     };
-    let (name, bytes) = match &args.input {
+    let trajectory = match &args.input {
+        Some(path) if from == PoseFormat::Bag => {
+            traj::read_path(path, traj::FormatArg::Fixed(from), &read_settings)?
+        }
         Some(path) if path.as_os_str() != "-" => {
             let name = path.display().to_string();
             let bytes =
                 std::fs::read(path).map_err(|e| Failure::Io(format!("cannot open {name}: {e}")))?;
-            (name, bytes)
+            traj::read_bytes(&name, &bytes, from, &read_settings)?
         }
-        _ => (
-            "<stdin>".to_owned(),
-            traj::slurp("<stdin>", io::stdin().lock())?,
-        ),
+        _ => {
+            let bytes = traj::slurp("<stdin>", io::stdin().lock())?;
+            traj::read_bytes("<stdin>", &bytes, from, &read_settings)?
+        }
     };
-    let trajectory = traj::read_bytes(&name, &bytes, from, &read_settings)?;
+    let name = trajectory.name.clone();
+    if to == PoseFormat::Bag {
+        return write_bag(args, &trajectory);
+    }
     let delimiter = args.delimiter.fixed().unwrap_or(match from {
         PoseFormat::Pose(_) | PoseFormat::StampedPose(_) => {
             trajectory.delimiter.unwrap_or(Delimiter::Comma)
@@ -351,6 +373,40 @@ fn run_poses(args: &ConvertArgs, from: PoseFormat, to: PoseFormat) -> Result<(),
         )?;
     }
     Ok(())
+}
+
+/// `convert --to bag -o BAG[:TOPIC]`: `geometry_msgs/PoseStamped` messages on TOPIC
+/// (default `/pose`).
+fn write_bag(args: &ConvertArgs, trajectory: &traj::Trajectory) -> Result<(), Failure> {
+    let Some(output) = &args.output else {
+        return Err(Failure::Input(
+            "--to bag needs -o BAG[:TOPIC] (a .bag, .mcap or ROS 2 bag directory)".to_owned(),
+        ));
+    };
+    let text = output.to_string_lossy();
+    let (path, topic) = match text.rsplit_once(":/") {
+        Some((p, t)) => (std::path::PathBuf::from(p), format!("/{t}")),
+        None => (output.clone(), "/pose".to_owned()),
+    };
+    let storage = match args.bag_storage {
+        BagStorageArg::Sqlite3 => posekit_traj::format::bag::Ros2Storage::Sqlite,
+        BagStorageArg::Mcap => posekit_traj::format::bag::Ros2Storage::Mcap,
+    };
+    let n =
+        posekit_traj::format::bag::write_bag(&path, trajectory, &topic, &args.frame_id, storage)?;
+    if args.json {
+        print_summary(args, &trajectory.name, n, 0, &[])?;
+    }
+    Ok(())
+}
+
+/// `--bag-storage`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum BagStorageArg {
+    /// SQLite 3 (.db3).
+    Sqlite3,
+    /// MCAP.
+    Mcap,
 }
 
 /// What a run saw, for the closing summary.

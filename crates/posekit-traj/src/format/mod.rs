@@ -15,6 +15,7 @@
 //! values read to the values written through posekit's double-precision-pair hub
 //! ([`Representation::convert`]), rounding once.
 
+pub mod bag;
 mod euroc;
 mod g2o;
 mod tables;
@@ -46,6 +47,8 @@ pub enum PoseFormat {
     StampedPose(Representation),
     /// EuRoC MAV CSV: nanosecond stamps, position, scalar-first quaternion, anything after.
     Euroc,
+    /// A topic of a ROS bag ([`bag`]).
+    Bag,
 }
 
 impl PoseFormat {
@@ -57,7 +60,10 @@ impl PoseFormat {
     /// ```
     #[must_use]
     pub const fn has_timestamps(self) -> bool {
-        matches!(self, Self::Tum | Self::StampedPose(_) | Self::Euroc)
+        matches!(
+            self,
+            Self::Tum | Self::StampedPose(_) | Self::Euroc | Self::Bag
+        )
     }
 
     /// The number of values on a data line (not for g2o).
@@ -65,7 +71,7 @@ impl PoseFormat {
         match self {
             Self::Tum => 8,
             Self::Kitti => 12,
-            Self::G2o => 0,
+            Self::G2o | Self::Bag => 0,
             Self::Euroc => euroc::EUROC_COLUMNS,
             Self::Pose(r) => 3 + r.value_count(),
             Self::StampedPose(r) => 4 + r.value_count(),
@@ -76,7 +82,7 @@ impl PoseFormat {
     #[must_use]
     pub const fn rotation(self) -> Representation {
         match self {
-            Self::Tum | Self::G2o | Self::Euroc => Representation::Quat,
+            Self::Tum | Self::G2o | Self::Euroc | Self::Bag => Representation::Quat,
             Self::Kitti => Representation::Matrix,
             Self::Pose(r) | Self::StampedPose(r) => r,
         }
@@ -93,7 +99,7 @@ impl PoseFormat {
     pub fn column_names(self) -> Vec<String> {
         let own = |names: &[&str]| names.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>();
         match self {
-            Self::Tum => own(&["timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"]),
+            Self::Tum | Self::Bag => own(&["timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"]),
             Self::Kitti => own(&[
                 "r00", "r01", "r02", "tx", "r10", "r11", "r12", "ty", "r20", "r21", "r22", "tz",
             ]),
@@ -178,6 +184,7 @@ impl fmt::Display for PoseFormat {
             Self::Kitti => f.write_str("kitti"),
             Self::G2o => f.write_str("g2o"),
             Self::Euroc => f.write_str("euroc"),
+            Self::Bag => f.write_str("bag"),
             Self::Pose(r) => write!(f, "pose:{r}"),
             Self::StampedPose(r) => write!(f, "stamped-pose:{r}"),
         }
@@ -196,6 +203,7 @@ impl FromStr for PoseFormat {
             "kitti" => Ok(Self::Kitti),
             "g2o" => Ok(Self::G2o),
             "euroc" => Ok(Self::Euroc),
+            "bag" => Ok(Self::Bag),
             _ => {
                 if let Some(r) = s.strip_prefix("pose:") {
                     Ok(Self::Pose(repr(r)?))
@@ -265,12 +273,38 @@ impl Default for ReadSettings {
     }
 }
 
-/// Reads a pose file (`-` is standard input).
+/// Reads a pose file (`-` is standard input), or a topic of a ROS bag named
+/// `BAG:TOPIC` ([`bag::split_bag_argument`]).
 ///
 /// # Errors
 /// [`Error::Io`] if it cannot be read, [`Error::Parse`] (naming the file and line) if a
 /// line is not what the format expects, [`Error::File`] if `auto` cannot tell the format.
 pub fn read_path(path: &Path, format: FormatChoice, settings: &ReadSettings) -> Result<Trajectory> {
+    if matches!(
+        format,
+        FormatChoice::Auto | FormatChoice::Fixed(PoseFormat::Bag)
+    ) && !path.exists()
+    {
+        if let Some((bag_path, topic)) = path.to_str().and_then(bag::split_bag_argument) {
+            return bag::read_bag_trajectory(&bag_path, &topic);
+        }
+    }
+    if format == FormatChoice::Fixed(PoseFormat::Bag)
+        || (format == FormatChoice::Auto && bag::is_bag_path(path))
+    {
+        let name = path.display().to_string();
+        let topics = bag::open(path).map(|b| {
+            b.trajectory_topics()
+                .iter()
+                .map(|(t, ty, n)| format!("{t} ({ty}, {n})"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })?;
+        return Err(Error::file(
+            &name,
+            format!("a bag: name the topic as {name}:TOPIC (its trajectory topics: {topics})"),
+        ));
+    }
     let (name, bytes) = if path.as_os_str() == "-" {
         ("<stdin>".to_owned(), slurp("<stdin>", io::stdin().lock())?)
     } else {
@@ -366,6 +400,12 @@ pub fn read_bytes(
     match format {
         PoseFormat::G2o => return g2o::read_g2o(name, bytes),
         PoseFormat::Euroc => return euroc::read_euroc(name, bytes),
+        PoseFormat::Bag => {
+            return Err(Error::file(
+                name,
+                "bags are read from a path (BAG:TOPIC), not from a stream",
+            ))
+        }
         _ => {}
     }
     tables::read_table(name, bytes, format, settings)

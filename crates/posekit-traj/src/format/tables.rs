@@ -53,7 +53,9 @@ pub(super) fn read_table(
             }
             PoseFormat::Pose(_) => (None, [v[0], v[1], v[2]], &v[3..]),
             PoseFormat::G2o => return super::g2o::read_g2o(name, bytes),
-            PoseFormat::Euroc => return super::euroc::read_euroc(name, bytes),
+            PoseFormat::Euroc | PoseFormat::Bag => {
+                return super::read_bytes(name, bytes, format, settings)
+            }
         };
         let q = repr
             .decode_with_tolerance(rotation, settings.degrees, settings.matrix_tolerance)

@@ -70,6 +70,11 @@ pub fn write(
     output_name: &str,
 ) -> Result<WriteSummary> {
     let write_error = |e: std::io::Error| Error::io(format!("cannot write {output_name}"), e);
+    if format == PoseFormat::Bag {
+        return Err(Error::Invalid(
+            "bags are written to a path (format::bag::write_bag), not to a stream".to_owned(),
+        ));
+    }
     let mut summary = WriteSummary::default();
     let name = &traj.name;
     if format.has_timestamps() && !traj.format.has_timestamps() {
@@ -142,7 +147,7 @@ pub fn write(
         fields.clear();
         let r = rotation.values();
         match format {
-            PoseFormat::Tum | PoseFormat::StampedPose(_) => {
+            PoseFormat::Tum | PoseFormat::StampedPose(_) | PoseFormat::Bag => {
                 fields.extend([stamp, t.x, t.y, t.z]);
                 fields.extend_from_slice(r);
             }
