@@ -12,8 +12,10 @@ use posekit::Vector3;
 use std::path::Path;
 use std::sync::Once;
 
-/// The size of a figure in pixels.
-const SIZE: (u32, u32) = (1600, 700);
+mod eval;
+pub mod lines;
+
+pub use eval::{EvalFigure, EvalRun};
 
 /// A projection plane for the trajectory view.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -30,7 +32,7 @@ pub enum Plane {
 
 impl Plane {
     /// `Auto` resolved for `points`: drops the axis of the smallest extent.
-    fn resolve(self, points: &[Vector3]) -> Self {
+    pub(crate) fn resolve(self, points: &[Vector3]) -> Self {
         if self != Self::Auto {
             return self;
         }
@@ -48,7 +50,7 @@ impl Plane {
         }
     }
 
-    fn project(self, p: Vector3) -> (f64, f64) {
+    pub(crate) fn project(self, p: Vector3) -> (f64, f64) {
         match self {
             Self::Auto | Self::Xy => (p.x, p.y),
             Self::Xz => (p.x, p.z),
@@ -56,7 +58,7 @@ impl Plane {
         }
     }
 
-    const fn axes(self) -> (&'static str, &'static str) {
+    pub(crate) const fn axes(self) -> (&'static str, &'static str) {
         match self {
             Self::Auto | Self::Xy => ("x", "y"),
             Self::Xz => ("x", "z"),
@@ -110,36 +112,6 @@ fn register_font() {
     });
 }
 
-/// What `posekit eval --plot` draws.
-pub struct EvalFigure<'a> {
-    /// The title over both panels.
-    pub title: String,
-    /// The y label of the error panel.
-    pub error_label: String,
-    /// Seconds from the start of each error, if the files have timestamps.
-    pub times: Option<&'a [f64]>,
-    /// The index of each error (used without timestamps).
-    pub indices: &'a [usize],
-    /// The errors.
-    pub errors: &'a [f64],
-    /// Statistics drawn as horizontal lines.
-    pub rmse: f64,
-    /// Mean.
-    pub mean: f64,
-    /// Median.
-    pub median: f64,
-    /// The matched reference positions.
-    pub gt: &'a [Vector3],
-    /// The matched (aligned) estimate positions.
-    pub est: &'a [Vector3],
-    /// Legend names.
-    pub gt_name: &'a str,
-    /// Legend name of the estimate.
-    pub est_name: &'a str,
-    /// The trajectory view's plane.
-    pub plane: Plane,
-}
-
 /// Draws `figure` into `path` (PNG or SVG by its extension), atomically.
 ///
 /// # Errors
@@ -148,9 +120,9 @@ pub struct EvalFigure<'a> {
 pub fn draw_eval(path: &Path, figure: &EvalFigure<'_>) -> Result<(), Failure> {
     render(
         path,
-        SIZE,
-        |root| draw(root, figure),
-        |root| draw(root, figure),
+        eval::SIZE,
+        |root| eval::draw(root, figure),
+        |root| eval::draw(root, figure),
     )
 }
 
@@ -204,7 +176,7 @@ fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, png::EncodingError>
 }
 
 /// A range with a margin; a zero-width range gets width 1.
-fn padded(lo: f64, hi: f64) -> (f64, f64) {
+pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {
         return (0.0, 1.0);
     }
@@ -215,165 +187,17 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
     (lo - 0.05 * w, hi + 0.05 * w)
 }
 
-fn min_max(values: impl Iterator<Item = f64>) -> (f64, f64) {
+pub(crate) fn min_max(values: impl Iterator<Item = f64>) -> (f64, f64) {
     values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
         (lo.min(v), hi.max(v))
     })
 }
 
 /// An axis label: at most 4 significant digits, no trailing zeros.
-fn short(v: f64) -> String {
+pub(crate) fn short(v: f64) -> String {
     let mut s = String::new();
     crate::table::format_number(v, Some(4), &mut s);
     s
-}
-
-const GT_COLOR: RGBColor = RGBColor(150, 150, 150);
-const EST_COLOR: RGBColor = RGBColor(31, 119, 180);
-const RMSE_COLOR: RGBColor = RGBColor(214, 39, 40);
-const MEAN_COLOR: RGBColor = RGBColor(44, 160, 44);
-const MEDIAN_COLOR: RGBColor = RGBColor(255, 127, 14);
-
-fn draw<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    f: &EvalFigure<'_>,
-) -> Result<(), String> {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(&f.title, ("sans-serif", 26)).map_err(err)?;
-    let (left, right) = root.split_horizontally(SIZE.0 * 11 / 20);
-
-    // The error over time (or over the matched-pose index).
-    let xs: Vec<f64> = match f.times {
-        Some(t) => t.to_vec(),
-        None => f.indices.iter().map(|&i| i as f64).collect(),
-    };
-    let (x_lo, x_hi) = padded(
-        xs.first().copied().unwrap_or(0.0),
-        xs.last().copied().unwrap_or(1.0),
-    );
-    let (_, e_hi) = min_max(f.errors.iter().copied());
-    let (_, y_hi) = padded(0.0, e_hi.max(f.rmse));
-    let mut chart = ChartBuilder::on(&left)
-        .margin(20)
-        .x_label_area_size(45)
-        .y_label_area_size(80)
-        .build_cartesian_2d(x_lo..x_hi, 0.0..y_hi)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(if f.times.is_some() { "t (s)" } else { "index" })
-        .y_desc(f.error_label.as_str())
-        .x_label_formatter(&|v| short(*v))
-        .y_label_formatter(&|v| short(*v))
-        .label_style(("sans-serif", 16))
-        .axis_desc_style(("sans-serif", 18))
-        .light_line_style(WHITE.mix(0.0))
-        .draw()
-        .map_err(err)?;
-    chart
-        .draw_series(LineSeries::new(
-            xs.iter().copied().zip(f.errors.iter().copied()),
-            EST_COLOR.stroke_width(2),
-        ))
-        .map_err(err)?
-        .label("error")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], EST_COLOR.stroke_width(2)));
-    for (name, value, color) in [
-        ("rmse", f.rmse, RMSE_COLOR),
-        ("mean", f.mean, MEAN_COLOR),
-        ("median", f.median, MEDIAN_COLOR),
-    ] {
-        chart
-            .draw_series(LineSeries::new(
-                [(x_lo, value), (x_hi, value)],
-                color.stroke_width(2),
-            ))
-            .map_err(err)?
-            .label(format!("{name} {value:.4}"))
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2))
-            });
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .label_font(("sans-serif", 16))
-        .draw()
-        .map_err(err)?;
-
-    // Both trajectories in the plane, at equal scales on both axes.
-    let plane = f.plane.resolve(f.gt);
-    let gt: Vec<(f64, f64)> = f.gt.iter().map(|&p| plane.project(p)).collect();
-    let est: Vec<(f64, f64)> = f.est.iter().map(|&p| plane.project(p)).collect();
-    let (u_lo, u_hi) = min_max(gt.iter().chain(&est).map(|p| p.0));
-    let (v_lo, v_hi) = min_max(gt.iter().chain(&est).map(|p| p.1));
-    let (u_lo, u_hi) = padded(u_lo, u_hi);
-    let (v_lo, v_hi) = padded(v_lo, v_hi);
-    // The plotting area is about (width − 130) × (height − 120) pixels.
-    let (w, h) = right.dim_in_pixel();
-    let aspect = f64::from(w.saturating_sub(130).max(1)) / f64::from(h.saturating_sub(120).max(1));
-    let (du, dv) = (u_hi - u_lo, v_hi - v_lo);
-    let (u_lo, u_hi, v_lo, v_hi) = if du / dv > aspect {
-        let extra = (du / aspect - dv) / 2.0;
-        (u_lo, u_hi, v_lo - extra, v_hi + extra)
-    } else {
-        let extra = (dv * aspect - du) / 2.0;
-        (u_lo - extra, u_hi + extra, v_lo, v_hi)
-    };
-    let (u_name, v_name) = plane.axes();
-    let mut chart = ChartBuilder::on(&right)
-        .margin(20)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
-        .build_cartesian_2d(u_lo..u_hi, v_lo..v_hi)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(u_name)
-        .y_desc(v_name)
-        .x_label_formatter(&|v| short(*v))
-        .y_label_formatter(&|v| short(*v))
-        .label_style(("sans-serif", 16))
-        .axis_desc_style(("sans-serif", 18))
-        .light_line_style(WHITE.mix(0.0))
-        .draw()
-        .map_err(err)?;
-    chart
-        .draw_series(LineSeries::new(
-            gt.iter().copied(),
-            GT_COLOR.stroke_width(2),
-        ))
-        .map_err(err)?
-        .label(format!("reference {}", f.gt_name))
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], GT_COLOR.stroke_width(2)));
-    chart
-        .draw_series(LineSeries::new(
-            est.iter().copied(),
-            EST_COLOR.stroke_width(2),
-        ))
-        .map_err(err)?
-        .label(format!("estimate {}", f.est_name))
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], EST_COLOR.stroke_width(2)));
-    if let (Some(&g), Some(&e)) = (gt.first(), est.first()) {
-        chart
-            .draw_series([
-                Circle::new(g, 5, GT_COLOR.filled()),
-                Circle::new(e, 5, EST_COLOR.filled()),
-            ])
-            .map_err(err)?;
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .label_font(("sans-serif", 16))
-        .draw()
-        .map_err(err)?;
-    Ok(())
 }
 
 /// What `posekit pgo --plot` draws: the trajectory of a pose graph before and after
@@ -492,7 +316,7 @@ const Y_LABEL_AREA: u32 = 80;
 
 /// The range `u × v` widened so that one unit of u has as many pixels as `exaggeration`
 /// units of v on a `w × h` plotting area (1: an equal aspect ratio).
-fn equal_aspect(
+pub(crate) fn equal_aspect(
     u: (f64, f64),
     v: (f64, f64),
     w: u32,
@@ -612,12 +436,11 @@ fn pgo_panel<DB: DrawingBackend>(
     let width = if after.len() > 2000 { 1 } else { 2 };
     for (points, color) in [(&before, BEFORE_COLOR), (&after, AFTER_COLOR)] {
         for chain in f.chains {
-            chart
-                .draw_series(LineSeries::new(
-                    chain.iter().filter_map(|&k| points.get(k).copied()),
-                    color.stroke_width(width),
-                ))
-                .map_err(err)?;
+            let line: Vec<(f64, f64)> = chain
+                .iter()
+                .filter_map(|&k| points.get(k).copied())
+                .collect();
+            lines::draw_polyline(&mut chart, &line, width, |_| color.to_rgba())?;
         }
         if let Some(&start) = points.first() {
             chart

@@ -276,31 +276,32 @@ pub fn draw(
     gt: &Trajectory,
     runs: &[(Trajectory, Evaluation)],
 ) -> Result<(), Failure> {
-    let Some((est, result)) = runs.first() else {
+    let Some((_, first)) = runs.first() else {
         return Ok(());
     };
-    let metric = match args.metric {
-        MetricArg::Ape => "APE",
-        MetricArg::Rpe => "RPE",
-        MetricArg::Kitti => "KITTI",
+    let (metric, relation, unit) = match args.metric {
+        MetricArg::Ape => ("APE", args.pose_relation.name(), args.pose_relation.unit()),
+        MetricArg::Rpe => ("RPE", args.pose_relation.name(), args.pose_relation.unit()),
+        MetricArg::Kitti => ("KITTI", "translational error", "%"),
     };
     let figure = plot::EvalFigure {
-        title: result.title.replace('\n', " "),
-        error_label: format!(
-            "{metric} {} ({})",
-            args.pose_relation.name(),
-            args.pose_relation.unit()
-        ),
-        times: result.seconds_from_start.as_deref(),
-        indices: &result.indices,
-        errors: &result.errors,
-        rmse: result.stats.rmse,
-        mean: result.stats.mean,
-        median: result.stats.median,
-        gt: &result.reference_positions,
-        est: &result.estimate_positions,
-        gt_name: &gt.name,
-        est_name: &est.name,
+        title: first.title.replace('\n', " "),
+        error_label: format!("{metric} {relation} ({unit})"),
+        reference: &first.reference_positions,
+        reference_name: &gt.name,
+        runs: runs
+            .iter()
+            .map(|(est, r)| plot::EvalRun {
+                name: &est.name,
+                times: r.seconds_from_start.as_deref(),
+                indices: &r.indices,
+                errors: &r.errors,
+                rmse: r.stats.rmse,
+                mean: r.stats.mean,
+                median: r.stats.median,
+                positions: &r.estimate_positions,
+            })
+            .collect(),
         plane: args.plot_plane,
     };
     plot::draw_eval(path, &figure)
