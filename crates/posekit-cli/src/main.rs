@@ -34,13 +34,16 @@ enum Command {
     /// Convert rotations between representations, or poses between file formats (TUM,
     /// KITTI, g2o, pose:REPR tables), one per line.
     Convert(convert::ConvertArgs),
-    /// Trajectory error of an estimate against a reference, as evo's evo_ape / evo_rpe.
+    /// Trajectory error of estimates against a reference: evo's evo_ape / evo_rpe, the
+    /// KITTI odometry metric.
     Eval(eval::EvalArgs),
     /// What a pose file holds: format, counts, time span; g2o: connectivity, objectives.
     Info(info::InfoArgs),
     /// Optimize a pose graph (g2o): costs, iterations and time per phase, the optimized
     /// graph, a picture of the trajectory before and after.
     Pgo(pgo::PgoArgs),
+    /// Compare the results files of several `posekit eval` runs, as evo's evo_res.
+    Res(eval::res::ResArgs),
 }
 
 /// Why a command failed; decides the exit code.
@@ -62,6 +65,7 @@ fn main() -> ExitCode {
         Command::Eval(args) => eval::run(args),
         Command::Info(args) => info::run(args),
         Command::Pgo(args) => pgo::run(args),
+        Command::Res(args) => eval::res::run(args),
     };
     match result {
         Ok(()) | Err(Failure::BrokenPipe) => ExitCode::SUCCESS,

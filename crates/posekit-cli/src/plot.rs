@@ -14,8 +14,10 @@ use std::sync::Once;
 
 mod eval;
 pub mod lines;
+mod res;
 
 pub use eval::{EvalFigure, EvalRun};
+pub use res::ResCurve;
 
 /// A projection plane for the trajectory view.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -123,6 +125,25 @@ pub fn draw_eval(path: &Path, figure: &EvalFigure<'_>) -> Result<(), Failure> {
         eval::SIZE,
         |root| eval::draw(root, figure),
         |root| eval::draw(root, figure),
+    )
+}
+
+/// Draws `posekit res --plot` into `path` (PNG or SVG by its extension), atomically.
+///
+/// # Errors
+/// As [`draw_eval`].
+pub fn draw_res(
+    path: &Path,
+    title: &str,
+    unit: &str,
+    timed: bool,
+    runs: &[ResCurve],
+) -> Result<(), Failure> {
+    render(
+        path,
+        res::SIZE,
+        |root| res::draw(root, title, unit, timed, runs),
+        |root| res::draw(root, title, unit, timed, runs),
     )
 }
 

@@ -370,3 +370,160 @@ fn text_output_looks_like_evo() {
         );
     }
 }
+
+#[test]
+fn warnings_for_unsorted_stamps_and_stamps_matched_by_index() {
+    let dir = tempfile::tempdir().unwrap();
+    // A TUM file of 150 poses against the KITTI file of 150: matched by index, warned.
+    let tum: String = (0..150).map(|k| format!("{k} {k} 0 0 0 0 0 1\n")).collect();
+    let tum = temp_file(dir.path(), "a.tum", &tum);
+    let o = posekit(
+        &["eval", "ape", "examples/traj_gt.kitti", &tum, "--json"],
+        "",
+    );
+    let doc = json(&o);
+    assert_eq!(doc["matching"]["by"], "index");
+    let err = stderr(&o);
+    assert!(
+        err.contains(
+            "has timestamps but examples/traj_gt.kitti has none: the poses are matched by index"
+        ),
+        "{err}"
+    );
+    assert_eq!(doc["warnings"].as_array().unwrap().len(), 1);
+    // Stamps that go back in time at line 3.
+    let bad = temp_file(
+        dir.path(),
+        "b.tum",
+        "0 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n1 2 0 0 0 0 0 1\n3 3 0 0 0 0 0 1\n",
+    );
+    let o = posekit(&["eval", "ape", &bad, &bad], "");
+    ok(&o);
+    assert!(
+        stderr(&o).contains("the timestamps are not sorted (line 3 goes back in time)"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn several_estimates_in_one_call() {
+    let args = [
+        "eval",
+        "ape",
+        "examples/traj_gt.tum",
+        "examples/traj_est.tum",
+        "examples/traj_gt.tum",
+        "--align",
+        "sim3",
+    ];
+    let text = ok(&posekit(&args, ""));
+    // Each run's block, then the comparison table with a row per estimate.
+    assert_eq!(
+        text.matches("APE w.r.t. translation part (m)").count(),
+        2,
+        "{text}"
+    );
+    let table: Vec<&str> = text
+        .lines()
+        .skip_while(|l| !(l.starts_with("estimate") && l.contains("rmse")))
+        .collect();
+    assert_eq!(table.len(), 3, "{text}");
+    assert!(
+        table[1].starts_with("examples/traj_est.tum")
+            && table[2].starts_with("examples/traj_gt.tum")
+    );
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let doc = json(&posekit(&with_json, ""));
+    let runs = doc["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    // The reference against itself: no error.
+    assert!(num(&runs[1]["stats"]["max"]) < 1e-12);
+    let single = json(&posekit(
+        &with_json[..4]
+            .iter()
+            .copied()
+            .chain(["--align", "sim3", "--json"])
+            .collect::<Vec<_>>(),
+        "",
+    ));
+    assert_eq!(single["stats"], runs[0]["stats"]);
+}
+
+#[test]
+fn options_evo_lacks_on_the_command_line() {
+    // The KITTI metric with lengths that fit the example (its path is about 150 m).
+    let doc = json(&posekit(
+        &[
+            "eval",
+            "kitti",
+            "examples/traj_gt.kitti",
+            "examples/traj_est.kitti",
+            "--kitti-lengths",
+            "20,40",
+            "--json",
+        ],
+        "",
+    ));
+    assert_eq!(doc["metric"], "kitti");
+    let k = &doc["kitti"];
+    assert_eq!(k["per_length"].as_array().unwrap().len(), 2);
+    assert!(num(&k["translation_percent"]) > 0.0 && num(&k["rotation_deg_per_m"]) > 0.0);
+    assert_eq!(
+        doc["errors"].as_array().unwrap().len(),
+        doc["indices"].as_array().unwrap().len()
+    );
+    // 4-DoF alignment.
+    let doc = json(&posekit(
+        &[
+            "eval",
+            "ape",
+            "examples/traj_gt.tum",
+            "examples/traj_est.tum",
+            "--align",
+            "yaw-scale",
+            "--json",
+        ],
+        "",
+    ));
+    assert_eq!(doc["align"], "yaw-scale");
+    let q = doc["alignment"]["rotation_xyzw"].as_array().unwrap();
+    assert_eq!(
+        (num(&q[0]), num(&q[1])),
+        (0.0, 0.0),
+        "a rotation about z only"
+    );
+    assert!(doc["title"].as_str().unwrap().contains("4-DoF"));
+}
+
+#[test]
+fn a_bag_topic_is_a_trajectory_argument() {
+    let d = "crates/posekit-traj/tests/data/bags";
+    let from_bag = json(&posekit(
+        &[
+            "eval",
+            "ape",
+            &format!("{d}/ros1.bag:/gt/pose"),
+            &format!("{d}/ros2_mcap:/est/odom"),
+            "--align",
+            "se3",
+            "--json",
+        ],
+        "",
+    ));
+    let from_tum = json(&posekit(
+        &[
+            "eval",
+            "ape",
+            &format!("{d}/gt.tum"),
+            &format!("{d}/est.tum"),
+            "--align",
+            "se3",
+            "--json",
+        ],
+        "",
+    ));
+    assert_eq!(from_bag["stats"], from_tum["stats"]);
+    assert_eq!(from_bag["reference"]["format"], "bag");
+}

@@ -6,6 +6,7 @@
 
 mod args;
 mod output;
+pub mod res;
 
 pub use args::EvalArgs;
 

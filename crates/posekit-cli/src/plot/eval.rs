@@ -2,7 +2,7 @@
 //! estimate coloured by its error over the reference in a plane (evo's map view); a 3-D
 //! view. With several estimates: their error curves and trajectories in one colour each.
 
-use super::lines::{draw_polyline, viridis, Chart2d};
+use super::lines::{draw_polyline, split_at_gaps, viridis, Chart2d};
 use super::{equal_aspect, min_max, padded, short, Plane};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -167,27 +167,6 @@ fn errors_panel<DB: DrawingBackend>(
         .draw()
         .map_err(err)?;
     Ok(())
-}
-
-/// The curve in pieces, broken where x jumps by more than ten times its median step
-/// (stretches without matches are gaps, not straight lines).
-fn split_at_gaps(points: &[(f64, f64)]) -> Vec<&[(f64, f64)]> {
-    let mut steps: Vec<f64> = points.windows(2).map(|w| w[1].0 - w[0].0).collect();
-    if steps.is_empty() {
-        return vec![points];
-    }
-    steps.sort_by(f64::total_cmp);
-    let limit = 10.0 * steps[steps.len() / 2];
-    let mut pieces = Vec::new();
-    let mut start = 0;
-    for i in 1..points.len() {
-        if limit > 0.0 && points[i].0 - points[i - 1].0 > limit {
-            pieces.push(&points[start..i]);
-            start = i;
-        }
-    }
-    pieces.push(&points[start..]);
-    pieces
 }
 
 /// A legend entry without drawing anything (the lines are drawn by [`draw_polyline`]).
@@ -451,14 +430,6 @@ fn view_3d<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn curves_break_at_gaps() {
-        let p = [(0.0, 1.0), (1.0, 1.0), (2.0, 1.0), (50.0, 1.0), (51.0, 1.0)];
-        let pieces = split_at_gaps(&p);
-        assert_eq!(pieces.len(), 2);
-        assert_eq!(pieces[1], &p[3..]);
-    }
 
     #[test]
     fn segments_take_the_error_that_ends_them() {

@@ -98,6 +98,27 @@ pub fn draw_polyline<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The curve in pieces, broken where x jumps by more than ten times its median step
+/// (stretches without matches are gaps, not straight lines).
+pub fn split_at_gaps(points: &[(f64, f64)]) -> Vec<&[(f64, f64)]> {
+    let mut steps: Vec<f64> = points.windows(2).map(|w| w[1].0 - w[0].0).collect();
+    if steps.is_empty() {
+        return vec![points];
+    }
+    steps.sort_by(f64::total_cmp);
+    let limit = 10.0 * steps[steps.len() / 2];
+    let mut pieces = Vec::new();
+    let mut start = 0;
+    for i in 1..points.len() {
+        if limit > 0.0 && points[i].0 - points[i - 1].0 > limit {
+            pieces.push(&points[start..i]);
+            start = i;
+        }
+    }
+    pieces.push(&points[start..]);
+    pieces
+}
+
 /// viridis (matplotlib's default colour map) at `t` ∈ [0, 1], from its published control
 /// points every 1/8, interpolated linearly.
 #[must_use]
@@ -146,6 +167,14 @@ mod tests {
         // Through the box: both ends cut.
         let (p, q) = clip((-5.0, 2.5), (15.0, 2.5), b.0, b.1).unwrap();
         assert_eq!((p, q), ((0.0, 2.5), (10.0, 2.5)));
+    }
+
+    #[test]
+    fn curves_break_at_gaps() {
+        let p = [(0.0, 1.0), (1.0, 1.0), (2.0, 1.0), (50.0, 1.0), (51.0, 1.0)];
+        let pieces = split_at_gaps(&p);
+        assert_eq!(pieces.len(), 2);
+        assert_eq!(pieces[1], &p[3..]);
     }
 
     #[test]
