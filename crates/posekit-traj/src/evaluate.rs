@@ -14,9 +14,10 @@ use crate::metrics::{
     accumulated_distances, ape_errors, rpe_errors, rpe_pairs, DeltaUnit, RpeOptions,
 };
 use crate::pose::{MatrixPose, PoseOps};
-use crate::sync::{synchronize, MatchBy, SyncOptions};
+use crate::sync::{synchronize, MatchBy, Matched, SyncOptions};
 use crate::{Error, PoseRelation, Result, Stats, Trajectory};
 use posekit::{Pose3, Vector3};
+use std::borrow::Cow;
 use std::fmt::Write as _;
 
 /// The metric of an evaluation.
@@ -195,11 +196,20 @@ fn poses_of<P: PoseOps>(t: &Trajectory) -> Vec<P> {
         .collect()
 }
 
-/// Downsampling and the motion filter of one trajectory.
-fn thinned<P: PoseOps>(t: &Trajectory, options: &EvalOptions) -> Result<Trajectory> {
-    let mut t = t.clone();
+fn matched_poses<P: PoseOps>(m: &Matched<'_>) -> Vec<P> {
+    let repr = m.source().rotation_repr;
+    m.entries().map(|e| P::from_entry(e, repr)).collect()
+}
+
+/// Downsampling and the motion filter of one trajectory (borrowed when neither is asked:
+/// a copy of 200,000 entries costs more than the metric).
+fn thinned<'a, P: PoseOps>(
+    t: &'a Trajectory,
+    options: &EvalOptions,
+) -> Result<Cow<'a, Trajectory>> {
+    let mut t = Cow::Borrowed(t);
     if let Some(count) = options.downsample {
-        t = t.select(&downsample_indices(t.len(), count)?);
+        t = Cow::Owned(t.select(&downsample_indices(t.len(), count)?));
     }
     if let Some((distance, degrees)) = options.motion_filter {
         if t.stamps().is_none() {
@@ -210,7 +220,7 @@ fn thinned<P: PoseOps>(t: &Trajectory, options: &EvalOptions) -> Result<Trajecto
             )));
         }
         let kept = motion_filter_indices(&poses_of::<P>(&t), distance, degrees.to_radians())?;
-        t = t.select(&kept);
+        t = Cow::Owned(t.select(&kept));
     }
     Ok(t)
 }
@@ -227,8 +237,8 @@ fn run<P: PoseOps>(
     let estimate = thinned::<P>(estimate, o)?;
     let synced = synchronize(&reference, &estimate, &o.sync)?;
     let mut warnings = synced.warnings;
-    let mut q: Vec<P> = poses_of(&synced.reference);
-    let mut p: Vec<P> = poses_of(&synced.estimate);
+    let mut q: Vec<P> = matched_poses(&synced.reference);
+    let mut p: Vec<P> = matched_poses(&synced.estimate);
     let alignment = align(&q, &mut p, o.align, o.n_to_align)?;
     if let Some(plane) = o.project_to_plane {
         for x in q.iter_mut().chain(p.iter_mut()) {

@@ -13,6 +13,7 @@
 
 use crate::{Entry, Error, Result, Trajectory};
 use posekit::{Pose3, Representation};
+use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
@@ -112,13 +113,82 @@ impl MatchBy {
     }
 }
 
-/// Two trajectories of equal length whose i-th poses belong together.
+/// The poses of one side of a match: entries of a trajectory picked by index (nothing
+/// copied), or a trajectory made for the match (interpolated).
 #[derive(Clone, Debug)]
-pub struct Synced {
+pub enum Matched<'a> {
+    /// `from.entries[indices[i]]` is the i-th matched pose.
+    Picked {
+        /// The trajectory.
+        from: &'a Trajectory,
+        /// The entries matched, in order (one may repeat).
+        indices: Vec<usize>,
+    },
+    /// The whole trajectory, in order (matched by index).
+    All(&'a Trajectory),
+    /// Poses made for the match.
+    Made(Trajectory),
+}
+
+impl Matched<'_> {
+    /// The number of matched poses.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        match self {
+            Self::Picked { indices, .. } => indices.len(),
+            Self::All(t) => t.len(),
+            Self::Made(t) => t.len(),
+        }
+    }
+
+    /// True without matched poses.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The trajectory the entries come from (for its name and layout).
+    #[must_use]
+    pub fn source(&self) -> &Trajectory {
+        match self {
+            Self::Picked { from, .. } | Self::All(from) => from,
+            Self::Made(t) => t,
+        }
+    }
+
+    /// The matched entries, in order.
+    pub fn entries(&self) -> Box<dyn Iterator<Item = &Entry> + '_> {
+        match self {
+            Self::Picked { from, indices } => Box::new(indices.iter().map(|&i| &from.entries[i])),
+            Self::All(t) => Box::new(t.entries.iter()),
+            Self::Made(t) => Box::new(t.entries.iter()),
+        }
+    }
+
+    /// The matched stamps, if every matched pose has one.
+    #[must_use]
+    pub fn stamps(&self) -> Option<Vec<f64>> {
+        self.entries().map(|e| e.stamp).collect()
+    }
+
+    /// The matched poses as a trajectory of their own.
+    #[must_use]
+    pub fn to_trajectory(&self) -> Trajectory {
+        match self {
+            Self::Picked { from, indices } => from.select(indices),
+            Self::All(t) => (*t).clone(),
+            Self::Made(t) => t.clone(),
+        }
+    }
+}
+
+/// Two sides of equal length whose i-th poses belong together.
+#[derive(Clone, Debug)]
+pub struct Synced<'a> {
     /// The reference's poses.
-    pub reference: Trajectory,
+    pub reference: Matched<'a>,
     /// The estimate's poses.
-    pub estimate: Trajectory,
+    pub estimate: Matched<'a>,
     /// How they were matched.
     pub by: MatchBy,
     /// What a user should know (unsorted stamps, a stamped file matched by index).
@@ -287,15 +357,16 @@ fn first_unsorted_line(traj: &Trajectory) -> Option<usize> {
 /// let e = Trajectory::from_poses("est", vec![Pose3::IDENTITY; 2], Some(vec![1.004, 2.5]))?;
 /// let s = synchronize(&r, &e, &SyncOptions::default())?;
 /// assert_eq!((s.by, s.reference.len(), s.estimate.len()), (MatchBy::Timestamp, 1, 1));
+/// assert_eq!(s.estimate.stamps(), Some(vec![1.004]));
 /// # Ok::<(), posekit_traj::Error>(())
 /// ```
-pub fn synchronize(
-    reference: &Trajectory,
-    estimate: &Trajectory,
+pub fn synchronize<'a>(
+    reference: &'a Trajectory,
+    estimate: &'a Trajectory,
     options: &SyncOptions,
-) -> Result<Synced> {
+) -> Result<Synced<'a>> {
     let mut warnings = Vec::new();
-    if let (Some(_), Some(es)) = (reference.stamps(), estimate.stamps()) {
+    if let (Some(all_rs), Some(es)) = (reference.stamps(), estimate.stamps()) {
         for t in [reference, estimate] {
             if let Some(line) = first_unsorted_line(t) {
                 warnings.push(format!(
@@ -305,8 +376,12 @@ pub fn synchronize(
                 ));
             }
         }
-        let reference = time_range(reference, options.t_start, options.t_end)?;
-        let rs = reference.stamps().unwrap_or_default();
+        // The reference's poses in [t_start, t_end], as indices into it.
+        let kept = time_range_indices(reference, options.t_start, options.t_end)?;
+        let rs: Vec<f64> = match &kept {
+            Some(k) => k.iter().map(|&i| all_rs[i]).collect(),
+            None => all_rs,
+        };
         let pairs = associate(&rs, &es, options.max_diff, options.offset);
         if pairs.is_empty() {
             return Err(Error::Invalid(format!(
@@ -315,20 +390,26 @@ pub fn synchronize(
                 reference.name, estimate.name, options.max_diff, options.offset
             )));
         }
-        let ref_ids: Vec<usize> = pairs.iter().map(|p| p.0).collect();
+        let original = |i: usize| kept.as_ref().map_or(i, |k| k[i]);
+        let ref_ids: Vec<usize> = pairs.iter().map(|p| original(p.0)).collect();
         let est_ids: Vec<usize> = pairs.iter().map(|p| p.1).collect();
+        let pick = |from, indices| Matched::Picked { from, indices };
         let (r, e) = match options.method {
-            SyncMethod::Nearest => (reference.select(&ref_ids), estimate.select(&est_ids)),
+            SyncMethod::Nearest => (pick(reference, ref_ids), pick(estimate, est_ids)),
             method => {
                 // The longer one is resampled at the shorter one's matched stamps.
                 if es.len() > rs.len() {
-                    let short = reference.select(&ref_ids);
-                    let at: Vec<f64> = ref_ids.iter().map(|&i| rs[i] - options.offset).collect();
-                    (short, interpolate(estimate, &at, method)?)
+                    let at: Vec<f64> = pairs.iter().map(|p| rs[p.0] - options.offset).collect();
+                    let made = interpolate(estimate, &at, method)?;
+                    (pick(reference, ref_ids), Matched::Made(made))
                 } else {
-                    let short = estimate.select(&est_ids);
                     let at: Vec<f64> = est_ids.iter().map(|&i| es[i] + options.offset).collect();
-                    (interpolate(&reference, &at, method)?, short)
+                    let within = match &kept {
+                        Some(k) => Cow::Owned(reference.select(k)),
+                        None => Cow::Borrowed(reference),
+                    };
+                    let made = interpolate(&within, &at, method)?;
+                    (Matched::Made(made), pick(estimate, est_ids))
                 }
             }
         };
@@ -362,8 +443,14 @@ pub fn synchronize(
             )));
         }
         return Ok(Synced {
-            reference: reference.select(&ra),
-            estimate: estimate.select(&ea),
+            reference: Matched::Picked {
+                from: reference,
+                indices: ra,
+            },
+            estimate: Matched::Picked {
+                from: estimate,
+                indices: ea,
+            },
             by: MatchBy::Id,
             warnings,
         });
@@ -388,24 +475,25 @@ pub fn synchronize(
         }
     }
     Ok(Synced {
-        reference: reference.clone(),
-        estimate: estimate.clone(),
+        reference: Matched::All(reference),
+        estimate: Matched::All(estimate),
         by: MatchBy::Index,
         warnings,
     })
 }
 
-/// The poses of `traj` with stamps in `[t_start, t_end]` (evo `reduce_to_time_range`).
+/// The indices of the poses of `traj` with stamps in `[t_start, t_end]` (evo
+/// `reduce_to_time_range`), or `None` when neither bound is given.
 ///
 /// # Errors
 /// [`Error::Invalid`] if `t_start > t_end` or nothing is left.
-pub fn time_range(
+pub fn time_range_indices(
     traj: &Trajectory,
     t_start: Option<f64>,
     t_end: Option<f64>,
-) -> Result<Trajectory> {
+) -> Result<Option<Vec<usize>>> {
     if t_start.is_none() && t_end.is_none() {
-        return Ok(traj.clone());
+        return Ok(None);
     }
     if let (Some(a), Some(b)) = (t_start, t_end) {
         if a > b {
@@ -432,7 +520,7 @@ pub fn time_range(
             t_end.map_or("its end".to_owned(), |t| format!("{t} s")),
         )));
     }
-    Ok(traj.select(&keep))
+    Ok(Some(keep))
 }
 
 #[cfg(test)]

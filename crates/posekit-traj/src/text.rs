@@ -123,24 +123,91 @@ impl<R: BufRead> LineReader<R> {
                 return Ok(None);
             }
             self.line += 1;
-            let mut start = 0;
-            if self.line == 1 && self.buf.starts_with(b"\xEF\xBB\xBF") {
-                start = 3;
+            if let Some(range) = data_range(&self.buf, self.line) {
+                return text_of(&self.buf[range], self.line).map(|t| Some((self.line, t)));
             }
-            let mut end = self.buf.len();
-            while end > start && matches!(self.buf[end - 1], b'\n' | b'\r') {
-                end -= 1;
-            }
-            let content = self.buf[start..end].trim_ascii_start();
-            if content.is_empty() || content.starts_with(b"#") {
-                continue;
-            }
-            let text = std::str::from_utf8(&self.buf[start..end]).map_err(|_| ReadError::Line {
-                line: self.line,
-                error: LineError::NotUtf8,
-            })?;
-            return Ok(Some((self.line, text)));
         }
+    }
+}
+
+/// Where the data of a physical line (`raw`, with its line ending) is: without the ending
+/// (and, on line 1, a byte order mark); `None` for a blank or `#` line.
+fn data_range(raw: &[u8], line: usize) -> Option<std::ops::Range<usize>> {
+    let start = if line == 1 && raw.starts_with(b"\xEF\xBB\xBF") {
+        3
+    } else {
+        0
+    };
+    let mut end = raw.len();
+    while end > start && matches!(raw[end - 1], b'\n' | b'\r') {
+        end -= 1;
+    }
+    let content = raw[start..end].trim_ascii_start();
+    (!(content.is_empty() || content.starts_with(b"#"))).then_some(start..end)
+}
+
+/// A data line as text.
+fn text_of(raw: &[u8], line: usize) -> Result<&str, ReadError> {
+    std::str::from_utf8(raw).map_err(|_| ReadError::Line {
+        line,
+        error: LineError::NotUtf8,
+    })
+}
+
+/// [`LineReader`]'s lines of bytes already in memory, without copying them: the same
+/// rules (comments, blank lines, line endings, a byte order mark, 1-based line numbers).
+pub struct SliceLines<'a> {
+    rest: &'a [u8],
+    line: usize,
+}
+
+impl<'a> SliceLines<'a> {
+    /// The lines of `bytes`.
+    #[must_use]
+    pub const fn new(bytes: &'a [u8]) -> Self {
+        Self {
+            rest: bytes,
+            line: 0,
+        }
+    }
+
+    /// An upper bound of the data lines left (the line breaks, plus one).
+    #[must_use]
+    pub fn size_hint(&self) -> usize {
+        self.rest.iter().filter(|&&b| b == b'\n').count() + 1
+    }
+
+    /// The next data line and its 1-based line number, or `None` at the end.
+    ///
+    /// # Errors
+    /// [`ReadError::Line`] for a line that is not UTF-8.
+    pub fn next_line(&mut self) -> Result<Option<(usize, &'a str)>, ReadError> {
+        while !self.rest.is_empty() {
+            let end = self
+                .rest
+                .iter()
+                .position(|&b| b == b'\n')
+                .map_or(self.rest.len(), |i| i + 1);
+            let (raw, rest) = self.rest.split_at(end);
+            self.rest = rest;
+            self.line += 1;
+            if let Some(range) = data_range(raw, self.line) {
+                return text_of(&raw[range], self.line).map(|t| Some((self.line, t)));
+            }
+        }
+        Ok(None)
+    }
+}
+
+/// A decimal number as Rust's `f64::from_str` reads it (the nearest double: Eisel–Lemire
+/// with a big-number fallback), by `fast-float2`, about twice as fast on long files.
+#[must_use]
+pub fn parse_f64(field: &str) -> Option<f64> {
+    match fast_float2::parse::<f64, _>(field) {
+        Ok(v) => Some(v),
+        // What fast-float2 refuses and the standard library reads (none known): the
+        // standard library decides.
+        Err(_) => field.parse().ok(),
     }
 }
 
@@ -155,7 +222,7 @@ pub fn parse_values(line: &str, delimiter: Delimiter, out: &mut Vec<f64>) -> Res
         if field.is_empty() {
             return Err(LineError::EmptyField { column });
         }
-        let value = field.parse::<f64>().map_err(|_| LineError::NotANumber {
+        let value = parse_f64(field).ok_or_else(|| LineError::NotANumber {
             text: field.to_owned(),
             column,
         })?;
@@ -169,8 +236,13 @@ pub fn parse_values(line: &str, delimiter: Delimiter, out: &mut Vec<f64>) -> Res
             }
         }
         Delimiter::Space | Delimiter::Tab => {
+            // split_whitespace's fields are already trimmed.
             for (i, field) in line.split_whitespace().enumerate() {
-                push(i + 1, field)?;
+                let value = parse_f64(field).ok_or_else(|| LineError::NotANumber {
+                    text: field.to_owned(),
+                    column: i + 1,
+                })?;
+                out.push(value);
             }
         }
     }
@@ -374,22 +446,75 @@ mod tests {
         );
     }
 
+    /// The same checks for both readers.
+    macro_rules! reader_checks {
+        ($new:expr) => {{
+            let input = "\u{feff}# comment\r\n\r\n  \n1,2\r\n  # indented comment\n3 4";
+            let mut r = $new(input.as_bytes());
+            assert_eq!(r.next_line().unwrap(), Some((4, "1,2")));
+            assert_eq!(r.next_line().unwrap(), Some((6, "3 4")));
+            assert_eq!(r.next_line().unwrap(), None);
+            let mut r = $new(&b"1\n\xff\xfe\n"[..]);
+            assert_eq!(r.next_line().unwrap(), Some((1, "1")));
+            assert!(matches!(
+                r.next_line(),
+                Err(ReadError::Line {
+                    line: 2,
+                    error: LineError::NotUtf8
+                })
+            ));
+        }};
+    }
+
     #[test]
-    fn reader_skips_comments_and_counts_lines() {
-        let input = "\u{feff}# comment\r\n\r\n  \n1,2\r\n  # indented comment\n3 4";
-        let mut r = LineReader::new(input.as_bytes());
-        assert_eq!(r.next_line().unwrap(), Some((4, "1,2")));
-        assert_eq!(r.next_line().unwrap(), Some((6, "3 4")));
-        assert_eq!(r.next_line().unwrap(), None);
-        let mut r = LineReader::new(&b"1\n\xff\xfe\n"[..]);
-        assert_eq!(r.next_line().unwrap(), Some((1, "1")));
-        assert!(matches!(
-            r.next_line(),
-            Err(ReadError::Line {
-                line: 2,
-                error: LineError::NotUtf8
-            })
-        ));
+    fn readers_skip_comments_and_count_lines() {
+        reader_checks!(LineReader::new);
+        reader_checks!(SliceLines::new);
+    }
+
+    #[test]
+    fn numbers_parse_as_the_standard_library_does() {
+        for text in [
+            "0",
+            "-0",
+            "1",
+            "1.5",
+            "-2.25e-3",
+            ".5",
+            "5.",
+            "1e308",
+            "2.2250738585072014e-308",
+            "4.9e-324",
+            "1311868164.363181",
+            "0.999999940",
+            "1.000000e+00",
+            "9.043680e-12",
+            "inf",
+            "-inf",
+            "infinity",
+            "NaN",
+            "nan",
+            "+3",
+            "123456789012345678901234567890",
+            "0.1000000000000000055511151231257827",
+            "7.0e-1",
+        ] {
+            let want: f64 = text.parse().unwrap();
+            let got = parse_f64(text).unwrap();
+            assert!(
+                got == want || (got.is_nan() && want.is_nan()),
+                "{text}: {got:e} vs {want:e}"
+            );
+            assert_eq!(
+                got.to_bits() == want.to_bits(),
+                !want.is_nan() || got.is_nan(),
+                "{text}"
+            );
+        }
+        for bad in ["x", "1,5", "", "1e", "--1", "0x10"] {
+            assert_eq!(parse_f64(bad), None, "{bad}");
+            assert!(bad.parse::<f64>().is_err());
+        }
     }
 
     #[test]

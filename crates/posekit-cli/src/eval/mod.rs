@@ -31,10 +31,30 @@ pub fn run(args: &EvalArgs) -> Result<(), Failure> {
         delimiter: None,
         skip_header: false,
     };
-    let gt = traj::read_path(&args.gt, args.gt_format.unwrap_or(args.format), &settings)?;
+    // The files are read side by side (parsing is most of the work on long files).
+    let (gt, estimates) = std::thread::scope(|scope| {
+        let ests: Vec<_> = args
+            .est
+            .iter()
+            .map(|path| {
+                let format = args.est_format.unwrap_or(args.format);
+                scope.spawn(move || traj::read_path(path, format, &settings))
+            })
+            .collect();
+        let gt = traj::read_path(&args.gt, args.gt_format.unwrap_or(args.format), &settings);
+        let ests: Vec<_> = ests
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err(Failure::Io("a reader thread failed".to_owned())))
+            })
+            .collect();
+        (gt, ests)
+    });
+    let gt = gt?;
     let mut runs: Vec<(posekit_traj::Trajectory, Evaluation)> = Vec::new();
-    for path in &args.est {
-        let est = traj::read_path(path, args.est_format.unwrap_or(args.format), &settings)?;
+    for est in estimates {
+        let est = est?;
         let result = posekit_traj::evaluate(&gt, &est, &options)?;
         for w in &result.warnings {
             eprintln!("warning: {w}");

@@ -6,7 +6,7 @@
 //! as a double and divided by 10⁹, the quaternion is scalar first.
 
 use super::{describe, read_error};
-use crate::text::{self, Delimiter, LineReader};
+use crate::text::{self, Delimiter, SliceLines};
 use crate::{Entry, Error, PoseFormat, Result, Trajectory};
 use posekit::{Pose3, Quat, Representation, Vector3};
 
@@ -15,9 +15,9 @@ pub(super) const EUROC_COLUMNS: usize = 8;
 
 /// Reads a EuRoC CSV file.
 pub(super) fn read_euroc(name: &str, bytes: &[u8]) -> Result<Trajectory> {
-    let mut lines = LineReader::new(bytes);
+    let mut lines = SliceLines::new(bytes);
     let mut values = Vec::with_capacity(17);
-    let mut entries = Vec::new();
+    let mut entries = Vec::with_capacity(lines.size_hint());
     while let Some((line, text)) = lines.next_line().map_err(|e| read_error(name, e))? {
         let bad = |what: String| Error::parse(name, line, what);
         text::parse_values(text, Delimiter::Comma, &mut values).map_err(|e| bad(e.to_string()))?;

@@ -24,7 +24,7 @@ mod write;
 pub use g2o::{column_message, trajectory_of_g2o};
 pub use write::{write, WriteSettings, WriteSummary};
 
-use crate::text::{self, Delimiter, LineReader, ReadError};
+use crate::text::{self, Delimiter, ReadError, SliceLines};
 use crate::{Error, Result, Trajectory};
 use posekit::Representation;
 use std::fmt;
@@ -342,7 +342,7 @@ pub fn detect(name: &str, path: &Path, bytes: &[u8]) -> Result<PoseFormat> {
         Some("kitti") => return Ok(PoseFormat::Kitti),
         _ => {}
     }
-    let mut lines = LineReader::new(bytes);
+    let mut lines = SliceLines::new(bytes);
     let Some((line, text)) = lines.next_line().map_err(|e| read_error(name, e))? else {
         return Err(Error::file(
             name,

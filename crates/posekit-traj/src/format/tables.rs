@@ -1,7 +1,7 @@
 //! The line formats: TUM, KITTI and `pose:` / `stamped-pose:` tables.
 
 use super::{describe, read_error, PoseFormat, ReadSettings};
-use crate::text::{self, Delimiter, LineReader};
+use crate::text::{self, Delimiter, SliceLines};
 use crate::{Entry, Error, Result, Trajectory};
 use posekit::{Pose3, Vector3};
 
@@ -14,10 +14,10 @@ pub(super) fn read_table(
 ) -> Result<Trajectory> {
     let repr = format.rotation();
     let expected = format.value_count();
-    let mut lines = LineReader::new(bytes);
+    let mut lines = SliceLines::new(bytes);
     let mut delimiter: Option<Delimiter> = settings.delimiter;
     let mut values = Vec::with_capacity(expected);
-    let mut entries = Vec::new();
+    let mut entries = Vec::with_capacity(lines.size_hint());
     let mut skip =
         settings.skip_header && matches!(format, PoseFormat::Pose(_) | PoseFormat::StampedPose(_));
     while let Some((line, text)) = lines.next_line().map_err(|e| read_error(name, e))? {
