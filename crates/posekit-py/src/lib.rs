@@ -27,6 +27,7 @@ mod rotation;
 mod slerp;
 mod spline;
 mod storage;
+mod traj;
 
 use pyo3::prelude::*;
 
@@ -46,6 +47,7 @@ fn _posekit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     lie::register(m)?;
     camera::register(m)?;
     pgo::register(m)?;
+    traj::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

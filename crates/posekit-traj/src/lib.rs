@@ -1,4 +1,4 @@
-//! Trajectories for posekit: pose files in and out, association, alignment, and the
+//! Trajectories for posekit: pose files and ROS bags in and out, association, alignment, and the
 //! metrics of trajectory evaluation — evo's APE and RPE (evo 1.38, to 1e-9 on its own
 //! test data), the KITTI devkit's odometry metric, 4-DoF alignment.
 //!
@@ -22,7 +22,8 @@
 //!
 //! ## Layout
 //! - [`text`]: delimited numeric text (line numbers, shortest round-trip numbers);
-//! - [`format`]: TUM, KITTI, g2o and pose-table files;
+//! - [`format`]: TUM, KITTI, EuRoC, g2o and pose-table files; [`format::bag`]: ROS 1 and
+//!   ROS 2 (SQLite, MCAP) bags, read from a topic and written back;
 //! - [`sync`]: association by time (nearest or interpolated), id or index;
 //! - [`align`]: SE(3), Sim(3), scale, origin and 4-DoF alignment;
 //! - [`metrics`]: APE, RPE and their pairs; [`kitti`]: the KITTI odometry metric;

@@ -9,6 +9,7 @@
 //! | `pose:REPR` | `tx ty tz` then the values of REPR (e.g. `pose:euler:ZYX`) |
 //! | `stamped-pose:REPR` | `timestamp tx ty tz` then the values of REPR |
 //! | `euroc` | `timestamp [ns], p_x, p_y, p_z, q_w, q_x, q_y, q_z, …` (EuRoC MAV CSV) |
+//! | `bag` | a topic of a ROS bag, named `BAG:TOPIC` ([`bag`]) |
 //!
 //! Every rotation is kept twice: as posekit's unit quaternion (for the mathematics) and as
 //! the values read with their representation, so that a conversion goes straight from the
